@@ -367,8 +367,7 @@ void Simulation::record_sample(Observer& observer) {
       for (const auto& [name, v] : s.errors) columns.push_back("error_" + name);
       for (const auto& [name, v] : extra) columns.push_back(name);
       diagnostics_csv_ =
-          std::make_unique<CsvFile>(options_.out_dir / "diagnostics.csv", columns,
-                                    resumed_ ? std::optional<double>(t_) : std::nullopt);
+          std::make_unique<CsvFile>(options_.out_dir / "diagnostics.csv", columns, resume_time_);
     }
     auto row = to_csv_row(s.diagnostics);
     for (const auto& [name, v] : s.errors) row.push_back(v);
@@ -626,7 +625,7 @@ void Simulation::restore(const CheckpointData& data) {
                            static_cast<std::size_t>(a.integer("neighbour_builds")));
     force_rebuild_ = false;
   }
-  resumed_ = true;
+  resume_time_ = t_;  // rows after the checkpoint are written again by the resumed run
   last_diagnostics_.reset();
 }
 

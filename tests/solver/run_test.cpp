@@ -171,6 +171,55 @@ TEST(Run, SuspendedRunResumesToTheSameEnd) {
   fs::remove_all(b);
 }
 
+// The first column of every data row of a CSV file.
+std::vector<double> csv_times(const fs::path& file) {
+  std::ifstream csv(file);
+  std::string line;
+  std::getline(csv, line);
+  std::vector<double> t;
+  while (std::getline(csv, line)) t.push_back(std::stod(line.substr(0, line.find(','))));
+  return t;
+}
+
+TEST(Run, RestartAfterACrashRewritesTheRowsPastTheCheckpointOnce) {
+  const fs::path a = fresh_dir("crash_whole"), b = fresh_dir("crash");
+  const nlohmann::json j = test::taylor_green_case(0.05, 0.5);
+  Simulation whole = make(j, a);
+  Recorder ra;
+  RunControl ca;
+  whole.run(ra, ca);
+
+  // A run suspended at its second sample (checkpoint written), resumed and finished: then a
+  // restart from that same checkpoint, as after a crash, finds rows past the checkpoint's time.
+  class SuspendAt : public Recorder {
+   public:
+    explicit SuspendAt(RunControl& c) : control_(c) {}
+    void on_sample(const Sample& s) override {
+      Recorder::on_sample(s);
+      if (samples.size() == 2) control_.suspend = true;
+    }
+    RunControl& control_;
+  };
+  RunControl cb;
+  SuspendAt rb(cb);
+  Simulation first = make(j, b);
+  ASSERT_EQ(first.run(rb, cb), RunOutcome::kSuspended);
+  fs::copy_file(b / "checkpoint.h5", b / "saved.h5");
+  RunOptions o;
+  o.out_dir = b;
+  o.threads = 2;
+  for (int pass = 0; pass < 2; ++pass) {
+    Simulation again = restart(b / (pass == 0 ? "checkpoint.h5" : "saved.h5"), o);
+    Recorder rc;
+    RunControl cc;
+    EXPECT_EQ(again.run(rc, cc), RunOutcome::kFinished);
+    ASSERT_EQ(csv_times(b / "diagnostics.csv").size(), ra.samples.size()) << "pass " << pass;
+  }
+  EXPECT_EQ(csv_times(b / "diagnostics.csv"), csv_times(a / "diagnostics.csv"));
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
 TEST(Run, CancelStopsAtTheNextStep) {
   Simulation sim = make(test::taylor_green_case(0.05, 10.0));
   class CancelAtFirstSample : public Recorder {

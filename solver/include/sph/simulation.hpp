@@ -138,8 +138,8 @@ class Simulation {
   double wall_this_ = 0.0;
   double initial_kinetic_energy_ = -1.0;
   bool force_rebuild_ = true;
-  bool in_step_ = false;  // between the Runge–Kutta stages of a step
-  bool resumed_ = false;
+  bool in_step_ = false;               // between the Runge–Kutta stages of a step
+  std::optional<double> resume_time_;  // set by restore(): the checkpoint's time
   std::optional<Diagnostics> last_diagnostics_;
   std::map<std::string, double> last_errors_;
 

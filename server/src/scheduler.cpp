@@ -1,6 +1,7 @@
 #include "sph/server/scheduler.hpp"
 
 #include <algorithm>
+#include <chrono>
 
 #include "sph/server/job_id.hpp"
 #include "sph/server/job_runner.hpp"
@@ -62,13 +63,19 @@ void Scheduler::work() {
   std::unique_lock lock(mutex_);
   while (!stopping_) {
     std::optional<Claim> claim;
+    bool store_failed = false;
     try {
       claim = claim_locked();
     } catch (const std::exception& e) {
       log_->error("cannot claim a job: {}", e.what());
+      store_failed = true;
     }
     if (!claim) {
-      wake_.wait(lock);
+      // After a store error nobody will wake this worker for the jobs already queued: retry.
+      if (store_failed)
+        wake_.wait_for(lock, std::chrono::seconds(1));
+      else
+        wake_.wait(lock);
       continue;
     }
     sph::RunControl control;

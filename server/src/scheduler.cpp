@@ -101,14 +101,17 @@ void Scheduler::work() {
 std::optional<protocol::JobStateResult> Scheduler::cancel(std::int64_t id) {
   std::lock_guard lock(mutex_);
   const std::string name = format_job_id(id);
+  auto job = store_.job(id);
+  if (!job) return std::nullopt;
+  // A job whose final state is stored may still be in active_ while its worker winds down.
+  if (protocol::is_final(job->state))
+    return protocol::JobStateResult{name, job->state, job->cancel_requested, false};
   if (const auto it = active_.find(id); it != active_.end()) {
     it->second->cancel = true;
     store_.request_cancel(id);
     log_->info("{}: cancel requested", name);
     return protocol::JobStateResult{name, JobState::kRunning, true, false};
   }
-  auto job = store_.job(id);
-  if (!job) return std::nullopt;
   const bool orphan = std::find(orphans_.begin(), orphans_.end(), id) != orphans_.end();
   if (job->state == JobState::kQueued || (job->state == JobState::kRunning && orphan)) {
     std::erase(orphans_, id);

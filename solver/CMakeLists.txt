@@ -1,11 +1,16 @@
 # libsph: the δ⁺-SPH solver. No networking, no protocol: Case -> Scene -> Simulation.
 add_library(sph_solver
   src/assemble.cpp
+  src/bodies.cpp
+  src/body_geometry.cpp
   src/case.cpp
   src/checkpoint.cpp
+  src/coefficients.cpp
   src/continuity.cpp
   src/csv_file.cpp
+  src/damping.cpp
   src/diagnostics.cpp
+  src/forces.cpp
   src/free_surface.cpp
   src/ghost_boundary.cpp
   src/gravity.cpp
@@ -15,7 +20,9 @@ add_library(sph_solver
   src/json_reader.cpp
   src/momentum.cpp
   src/neighbour_search.cpp
+  src/open_boundary.cpp
   src/overrides.cpp
+  src/packing.cpp
   src/particles.cpp
   src/probes.cpp
   src/scene.cpp

@@ -1,8 +1,13 @@
 // assemble(): which modules a scene gets. A module is added only when the scene has what it
 // models, so a periodic box runs no boundary, free-surface or force code at all.
+#include "sph/bodies.hpp"
+#include "sph/damping.hpp"
+#include "sph/forces.hpp"
 #include "sph/free_surface.hpp"
 #include "sph/ghost_boundary.hpp"
 #include "sph/gravity.hpp"
+#include "sph/open_boundary.hpp"
+#include "sph/packing.hpp"
 #include "sph/probes.hpp"
 #include "sph/simulation.hpp"
 #include "sph/still_water.hpp"
@@ -15,10 +20,30 @@ Simulation assemble(const Scene& scene, RunOptions options) {
   // Gravity first: it sets the fluid's hydrostatic initial state, which the ghosts then mirror.
   // (A body force along a periodic axis only drives the flow: the momentum pass has it.)
   if (scene.hydrostatic) sim.add_module(std::make_unique<Gravity>(scene));
-  if (!scene.input.walls.empty()) sim.add_module(make_wall_boundary(scene));
+  // Bodies before their ghosts: they take the fluid out of the bodies, and at every stage place
+  // the moving ones before the ghosts take their values.
+  Bodies* bodies = nullptr;
+  if (!scene.input.bodies.empty()) {
+    auto b = std::make_unique<Bodies>(scene);
+    bodies = b.get();
+    sim.add_module(std::move(b));
+  }
+  if (bodies || scene.open_channel) {
+    // One ghost boundary for the walls (along the open buffers too) and the bodies.
+    if (bodies || !scene.input.walls.empty()) sim.add_module(make_ghost_boundary(scene, bodies));
+  } else if (!scene.input.walls.empty()) {
+    sim.add_module(make_wall_boundary(scene));
+  }
+  if (scene.open_channel) sim.add_module(std::make_unique<OpenBoundary>(scene));
+  if (scene.input.damping) sim.add_module(std::make_unique<Damping>(scene));
   if (scene.free_surface) sim.add_module(std::make_unique<FreeSurface>());
   if (scene.still_water) sim.add_module(std::make_unique<StillWaterErrors>(*scene.still_water));
   if (!scene.input.probes.empty()) sim.add_module(std::make_unique<Probes>(scene, out_dir));
+  if (bodies) sim.add_module(std::make_unique<Forces>(scene, *bodies, out_dir));
+  // Last: the packing needs every particle, ghosts and buffers included.
+  if (bodies && scene.input.initial.packing) {
+    sim.add_module(std::make_unique<Packing>(scene, *bodies));
+  }
   return sim;
 }
 

@@ -2,6 +2,9 @@
 
 #include "sph/json_reader.hpp"
 
+#include <cmath>
+#include <limits>
+
 namespace sph {
 namespace {
 
@@ -53,6 +56,22 @@ InitialSpec read_initial(JsonReader r) {
   const std::string lattice = r.choice("lattice", {"square", "hexagonal"}, "square");
   s.lattice = lattice == "hexagonal" ? Lattice::kHexagonal : Lattice::kSquare;
   s.background_pressure = r.number("background_pressure", 0.0);
+  if (r.has("packing")) {
+    const nlohmann::json& v = r.value("packing");
+    if (v.is_boolean()) {
+      if (v.get<bool>()) s.packing = PackingSpec{};
+    } else {
+      JsonReader pr(v, r.path_of("packing"));
+      PackingSpec p;
+      p.iterations = pr.integer("iterations", p.iterations);
+      pr.require(p.iterations >= 0 && p.iterations <= 100000, "iterations",
+                 "must be in [0, 100000]");
+      p.band = pr.optional_number("band");
+      if (p.band) pr.require(*p.band > 0, "band", "must be > 0");
+      pr.finish();
+      s.packing = p;
+    }
+  }
   r.finish();
   return s;
 }
@@ -173,6 +192,155 @@ std::vector<ProbeSpec> read_probes(const nlohmann::json& v, const std::string& p
   return probes;
 }
 
+MotionSpec read_motion(JsonReader r) {
+  MotionSpec m;
+  const std::string type = r.choice("type", {"fixed", "translating", "rotating"}, "fixed");
+  if (type == "translating") {
+    m.type = MotionType::kTranslating;
+    m.velocity = r.vector("velocity");
+  } else if (type == "rotating") {
+    m.type = MotionType::kRotating;
+    m.omega = r.number("omega");
+    if (r.has("centre")) m.centre = r.vector("centre");
+  }
+  if (m.type != MotionType::kFixed) {
+    m.start = r.number("start", 0.0);
+    r.require(m.start >= 0, "start", "must be >= 0");
+    m.ramp_time = r.number("ramp_time", 0.0);
+    r.require(m.ramp_time >= 0, "ramp_time", "must be >= 0");
+    m.duration = r.optional_number("duration");
+    if (m.duration) {
+      r.require(*m.duration >= m.ramp_time, "duration", "must be at least the ramp time");
+    }
+  }
+  r.finish();
+  return m;
+}
+
+// Whether the digits name a NACA 4-digit profile: max camber m (per cent), its position p
+// (tenths), thickness tt (per cent), with p > 0 when m > 0.
+bool valid_naca(const std::string& d) {
+  if (d.size() != 4) return false;
+  for (char c : d) {
+    if (c < '0' || c > '9') return false;
+  }
+  const int m = d[0] - '0', p = d[1] - '0', t = (d[2] - '0') * 10 + (d[3] - '0');
+  return t > 0 && (m == 0 || p > 0);
+}
+
+// Twice the signed area of a polygon (positive counter-clockwise), and whether two of its
+// edges cross.
+double twice_area(const std::vector<Vec>& p) {
+  double a = 0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const Vec& u = p[k];
+    const Vec& v = p[(k + 1) % p.size()];
+    a += u[0] * v[1] - v[0] * u[1];
+  }
+  return a;
+}
+bool self_intersecting(const std::vector<Vec>& p) {
+  const auto cross = [](const Vec& a, const Vec& b) { return a[0] * b[1] - a[1] * b[0]; };
+  const std::size_t n = p.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec a = p[i], b = p[(i + 1) % n];
+    for (std::size_t j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;  // adjacent through the closing edge
+      const Vec c = p[j], d = p[(j + 1) % n];
+      const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
+      const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
+      if (d1 * d2 < 0 && d3 * d4 < 0) return true;
+    }
+  }
+  return false;
+}
+
+std::vector<BodySpec> read_bodies(const nlohmann::json& v, const std::string& path,
+                                  const DomainSpec& domain) {
+  if (!v.is_array()) throw CaseError(path, "must be an array of bodies");
+  std::vector<BodySpec> bodies;
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    JsonReader r(v[k], path + "/" + std::to_string(k));
+    BodySpec b;
+    b.name = r.string("name");
+    r.require(
+        !b.name.empty() && b.name.find_first_of(",\n\"") == std::string::npos, "name",
+        "must be a non-empty name without commas or quotes");
+    for (const auto& o : bodies) r.require(o.name != b.name, "name", "is taken by another body");
+    const std::string shape = r.choice("shape", {"circle", "naca", "polygon"});
+    // A box that holds the body, to check that it lies in the domain.
+    Vec lo, hi;
+    if (shape == "circle") {
+      b.shape = BodyShape::kCircle;
+      b.centre = r.vector("centre");
+      b.radius = r.number("radius");
+      r.require(b.radius > 0, "radius", "must be > 0");
+      lo = b.centre - Vec::Constant(b.radius);
+      hi = b.centre + Vec::Constant(b.radius);
+    } else if (shape == "naca") {
+      b.shape = BodyShape::kNaca;
+      b.naca = r.string("naca");
+      r.require(valid_naca(b.naca), "naca",
+                "must be the four digits of a NACA 4-digit profile, e.g. \"0012\"");
+      b.chord = r.number("chord");
+      r.require(b.chord > 0, "chord", "must be > 0");
+      b.centre = r.vector("centre", Vec::Zero());
+      b.angle_of_attack = r.number("angle_of_attack", 0.0);
+      r.require(std::abs(b.angle_of_attack) <= 90, "angle_of_attack", "must be in [-90, 90]");
+      // The profile lies within half a chord, plus half its thickness and its camber, of the
+      // mid-chord point, whatever its angle.
+      const double thickness = ((b.naca[2] - '0') * 10 + (b.naca[3] - '0')) / 100.0;
+      const double camber = (b.naca[0] - '0') / 100.0;
+      const double reach = b.chord * (0.5 + 0.5 * thickness + camber);
+      lo = b.centre - Vec::Constant(reach);
+      hi = b.centre + Vec::Constant(reach);
+    } else {
+      b.shape = BodyShape::kPolygon;
+      const auto& pts = r.value("points");
+      const std::string pp = r.path_of("points");
+      if (!pts.is_array() || pts.size() < 3) {
+        throw CaseError(pp, "must be an array of at least 3 points");
+      }
+      lo = Vec::Constant(std::numeric_limits<double>::infinity());
+      hi = -lo;
+      for (std::size_t q = 0; q < pts.size(); ++q) {
+        const std::string qp = pp + "/" + std::to_string(q);
+        if (!pts[q].is_array() || pts[q].size() != static_cast<std::size_t>(kDim)) {
+          throw CaseError(qp, "must be an array of 2 numbers");
+        }
+        Vec x;
+        for (int d = 0; d < kDim; ++d) {
+          const auto& c = pts[q][static_cast<std::size_t>(d)];
+          if (!c.is_number() || !std::isfinite(c.get<double>())) {
+            throw CaseError(qp + "/" + std::to_string(d), "must be a finite number");
+          }
+          x[d] = c.get<double>();
+        }
+        b.points.push_back(x);
+        lo = lo.cwiseMin(x);
+        hi = hi.cwiseMax(x);
+      }
+      if (std::abs(twice_area(b.points)) <= 1e-12 * (hi - lo).squaredNorm()) {
+        throw CaseError(pp, "must enclose an area");
+      }
+      if (self_intersecting(b.points)) throw CaseError(pp, "must not cross itself");
+      b.centre = 0.5 * (lo + hi);
+    }
+    b.condition = r.choice("condition", {"free_slip", "no_slip"}, "no_slip") == "free_slip"
+                      ? WallCondition::kFreeSlip
+                      : WallCondition::kNoSlip;
+    if (auto m = r.optional_object("motion")) b.motion = read_motion(*m);
+    r.finish();
+    for (int d = 0; d < kDim; ++d) {
+      if (lo[d] <= domain.min[d] || hi[d] >= domain.max[d]) {
+        throw CaseError(r.path(), "must lie inside the domain");
+      }
+    }
+    bodies.push_back(std::move(b));
+  }
+  return bodies;
+}
+
 }  // namespace
 
 Case Case::from_json(const nlohmann::json& j) {
@@ -180,6 +348,7 @@ Case Case::from_json(const nlohmann::json& j) {
   Case c;
   c.name = r.string("name");
   r.require(!c.name.empty(), "name", "must not be empty");
+  c.description = r.string("description", "");
   c.dx = r.number("dx");
   r.require(c.dx > 0, "dx", "must be > 0");
   c.end_time = r.number("end_time");
@@ -194,7 +363,51 @@ Case Case::from_json(const nlohmann::json& j) {
   if (auto col = r.optional_object("column")) c.column = read_column(*col, c.domain);
   if (r.has("walls")) c.walls = read_walls(r.value("walls"), r.path_of("walls"), c.domain);
   if (r.has("probes")) c.probes = read_probes(r.value("probes"), r.path_of("probes"), c.domain);
+  if (r.has("bodies")) c.bodies = read_bodies(r.value("bodies"), r.path_of("bodies"), c.domain);
+  if (auto in = r.optional_object("inflow")) {
+    InflowSpec s;
+    s.velocity = in->vector("velocity", Vec(c.reference.velocity, 0.0));
+    in->require(s.velocity[0] > 0, "velocity", "must point into the domain (x > 0)");
+    s.ramp_time = in->number("ramp_time", 0.0);
+    in->require(s.ramp_time >= 0, "ramp_time", "must be >= 0");
+    in->finish();
+    c.inflow = s;
+  }
+  if (auto out = r.optional_object("outflow")) {
+    OutflowSpec s;
+    s.pressure = out->number("pressure", 0.0);
+    out->finish();
+    c.outflow = s;
+  }
+  if (auto dz = r.optional_object("damping")) {
+    DampingSpec s;
+    s.width = dz->number("width", 5.0 * c.reference.length);
+    dz->require(s.width > 0, "width", "must be > 0");
+    s.reynolds = dz->number("reynolds", s.reynolds);
+    dz->require(s.reynolds > 0, "reynolds", "must be > 0");
+    dz->finish();
+    c.damping = s;
+  }
   r.finish();
+  if (c.inflow.has_value() != c.outflow.has_value()) {
+    throw CaseError(c.inflow ? "/outflow" : "/inflow",
+                    "is required: an open channel has an inflow (left) and an outflow (right)");
+  }
+  if (c.inflow) {
+    if (c.domain.periodic[0]) throw CaseError("/inflow", "needs a domain not periodic along x");
+    for (const auto& w : c.walls) {
+      if (w.axis == 0) throw CaseError("/walls", "the left and right sides are open (inflow, outflow)");
+    }
+  }
+  if (c.damping) {
+    if (!c.outflow) throw CaseError("/damping", "needs an outflow");
+    if (c.damping->width >= c.domain.max[0] - c.domain.min[0]) {
+      throw CaseError("/damping/width", "must be less than the domain's length");
+    }
+  }
+  if (c.initial.packing && c.bodies.empty()) {
+    throw CaseError("/initial/packing", "needs bodies to pack around");
+  }
 
   for (int k = 0; k < kDim; ++k) {
     const double extent = c.domain.max[k] - c.domain.min[k];

@@ -150,7 +150,8 @@ void GhostBoundary::rebuild_lists(const StageContext& ctx) {
   for (std::size_t k = 0; k < n; ++k) {
     if (seen_[k]) continue;
     const std::size_t g = first + k;
-    const Vec& uw = surfaces_[static_cast<std::size_t>(ghosts_[k].surface)].velocity;
+    const Vec uw = surfaces_[static_cast<std::size_t>(ghosts_[k].surface)].velocity +
+                   ghosts_[k].velocity;
     pw.rho[g] = ctx.physics.rho0;
     pw.m[g] = ctx.physics.rho0 * cell_volume_;
     for (int d = 0; d < kDim; ++d) {
@@ -213,7 +214,8 @@ void GhostBoundary::update_ghosts(StageContext& ctx) {
       fw.add(w, xs, ys, vol[j]);
     }
     double drho_i = 0.0, gx_i = 0.0, gy_i = 0.0;
-    double ui = surf.velocity[0], vi = surf.velocity[1];
+    const double uwx = surf.velocity[0] + gp.velocity[0], uwy = surf.velocity[1] + gp.velocity[1];
+    double ui = uwx, vi = uwy;
     double vol_i = cell;
     // How wet the mirror point is: its Shepard sum against that of a full support
     // (ghost_boundary.hpp).
@@ -238,8 +240,8 @@ void GhostBoundary::update_ghosts(StageContext& ctx) {
     const std::size_t g = first + k;
     const Mat& m = gp.mirror;
     // Pressure condition ∂p/∂n = ρ0 (f - a_w)·n, integrated from r_I to r_g.
-    const double ax = ph.body_force[0] - surf.acceleration[0];
-    const double ay = ph.body_force[1] - surf.acceleration[1];
+    const double ax = ph.body_force[0] - surf.acceleration[0] - gp.acceleration[0];
+    const double ay = ph.body_force[1] - surf.acceleration[1] - gp.acceleration[1];
     const double cx = wet * rho0 * inv_c2 * ax, cy = wet * rho0 * inv_c2 * ay;  // ρ0 (f - a)/c0²
     const double rho_g = rho0 + drho_i + cx * (x[g] - xi) + cy * (y[g] - yi);
     // The ghost's volume mirrors the fluid's at r_I, so that fluid and ghosts tile the wall's
@@ -255,7 +257,6 @@ void GhostBoundary::update_ghosts(StageContext& ctx) {
     f.grad_rho[0][g] = m(0, 0) * gx_i + m(0, 1) * gy_i + (1.0 - m(0, 0)) * cx - m(0, 1) * cy;
     f.grad_rho[1][g] = m(1, 0) * gx_i + m(1, 1) * gy_i - m(1, 0) * cx + (1.0 - m(1, 1)) * cy;
     // Free-slip mirror for the continuity equation: u_g = u_w + M (u_I - u_w).
-    const double uwx = surf.velocity[0], uwy = surf.velocity[1];
     const double rx = ui - uwx, ry = vi - uwy;
     const double ugx = uwx + m(0, 0) * rx + m(0, 1) * ry;
     const double ugy = uwy + m(1, 0) * rx + m(1, 1) * ry;
@@ -320,8 +321,10 @@ void GhostBoundary::add_diagnostics(const StageContext& ctx,
   for (std::size_t i = 0; i < ctx.rows; ++i) fluid += ctx.particles.kind[i] == Kind::kFluid ? 1 : 0;
   inside_.clear();
   if (solid_) solid_->find_inside(ctx.particles, ctx.rows, inside_);
-  lost_ = static_cast<std::int64_t>(inside_.size()) +
-          std::max<std::int64_t>(0, static_cast<std::int64_t>(initial_fluid_) - fluid);
+  lost_ = static_cast<std::int64_t>(inside_.size());
+  if (params_.count_missing) {
+    lost_ += std::max<std::int64_t>(0, static_cast<std::int64_t>(initial_fluid_) - fluid);
+  }
   out.emplace_back("lost_particles", static_cast<double>(lost_));
   out.emplace_back("wall_reflections", static_cast<double>(reflections_));
 }

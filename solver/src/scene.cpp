@@ -45,6 +45,13 @@ Scene make_scene(const Case& c) {
     s.grid.min[d] -= 2.0 * s.h + s.dx;
     s.grid.max[d] += 2.0 * s.h + s.dx;
   }
+  s.wall_extent = s.domain;
+  s.open_channel = c.inflow.has_value();
+  if (s.open_channel) {
+    s.buffer_width = std::ceil(2.0 * s.h / s.dx - 1e-9) * s.dx;
+    s.wall_extent.min[0] -= s.buffer_width;
+    s.wall_extent.max[0] += s.buffer_width;
+  }
   s.fluid_blocks = {s.domain};
   if (c.column) {
     s.fluid_blocks = {
@@ -64,6 +71,7 @@ Scene make_scene(const Case& c) {
   s.free_surface = !fills;
   for (int d = 0; d < kDim; ++d) {
     if (s.periodic[static_cast<std::size_t>(d)]) continue;
+    if (d == 0 && s.open_channel) continue;  // closed by the inflow and the outflow
     if (!has_wall(d, false) || !has_wall(d, true)) s.free_surface = true;
   }
 
@@ -84,6 +92,16 @@ Scene make_scene(const Case& c) {
   }
   if (c.initial.flow == InitialFlow::kUniform)
     s.u_max = std::max(s.u_max, c.initial.velocity.norm());
+  if (c.inflow) s.u_max = std::max(s.u_max, c.inflow->velocity.norm());
+  for (const BodySpec& b : c.bodies) {
+    // The fastest point of a moving body: its translation, or its rotation at the farthest point
+    // (within a chord, a radius or the polygon's extent of the axis).
+    const MotionSpec& m = b.motion;
+    double reach = b.radius + b.chord;
+    for (const Vec& q : b.points) reach = std::max(reach, (q - b.centre).norm());
+    const Vec axis = m.centre.value_or(b.centre);
+    s.u_max = std::max(s.u_max, m.velocity.norm() + std::abs(m.omega) * ((axis - b.centre).norm() + reach));
+  }
   const double g = s.body_force.norm();
   // Gravity along a periodic axis drives a flow (a channel) and has no hydrostatic state.
   bool along_periodic = false;

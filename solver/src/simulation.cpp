@@ -182,6 +182,10 @@ double Simulation::choose_dt() {
   last_limits_ = time_step_limits(scene_.input.scheme.cfl, physics_.kernel.h, physics_.c0,
                                   std::sqrt(umax), scene_.input.fluid.nu, std::sqrt(amax));
   double dt = last_limits_.value();
+  if (!modules_.empty()) {
+    const StageContext ctx = context(t_, 0);
+    for (const auto& m : modules_) dt = std::min(dt, m->max_time_step(ctx));
+  }
   if (!std::isfinite(dt) || dt <= 0) {
     throw SimulationError(
         fmt::format("blow-up at t = {}, step {}: the time step is {} (max |a| = {})", t_, step_, dt,
@@ -256,12 +260,15 @@ void Simulation::step() {
   }
   if (!modules_.empty()) {
     const std::size_t before = particles_.size();
+    const std::int64_t next_id = particles_.next_id;
     StageContext ctx = context(t_, RungeKutta4::kStages - 1);
     for (auto& m : modules_) {
       ScopedTimer timer(times_, m->name());
       m->after_step(ctx);
     }
-    if (particles_.size() != before) keep_ghosts_last();
+    // A module that adds particles appends them after the ghosts, even when it removes as many
+    // (an open channel): the ghosts go back last, which also forces the neighbour rebuild.
+    if (particles_.size() != before || particles_.next_id != next_id) keep_ghosts_last();
   }
   check_blowup();
 }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -36,6 +37,14 @@ struct DomainSpec {
 
 enum class InitialFlow { kRest, kUniform, kTaylorGreen };
 
+// Particle packing (Colagrossi et al. 2012; packing.hpp): the fluid particles within `band` of
+// a body's surface relax under a constant background pressure, with damping, the ghosts fixed.
+struct PackingSpec {
+  std::int64_t iterations = 400;
+  std::optional<double> band;  // default: one reference length
+  bool operator==(const PackingSpec&) const = default;
+};
+
 // The arrangement of the particles at t = 0. A square lattice lines up with walls; a
 // hexagonal one has no preferred axes, so a strong strain (the hyperbolic points of a
 // vortex array) does not make it collapse abruptly as it does a square one.
@@ -48,6 +57,9 @@ struct InitialSpec {
   // A uniform pressure added to the initial field (through the equation of state); a negative
   // value puts the whole fluid under tension, the regime of the tensile instability.
   double background_pressure = 0.0;
+  // Particle packing around the bodies before the run (packing.hpp); `true` in the case takes
+  // the defaults.
+  std::optional<PackingSpec> packing;
   bool operator==(const InitialSpec&) const = default;
 };
 
@@ -99,8 +111,61 @@ struct ProbeSpec {
   bool operator==(const ProbeSpec&) const = default;
 };
 
+// A rigid prescribed motion of a body (bodies.hpp): a translation velocity and a rotation rate
+// about `centre`, both times an envelope s(t) that rises smoothly from 0 to 1 over `ramp_time`
+// from `start` and, when `duration` is set, falls back to 0 over `ramp_time` from start +
+// duration (a pulse: the rotation that triggers the shedding of a cylinder's wake).
+enum class MotionType { kFixed, kTranslating, kRotating };
+struct MotionSpec {
+  MotionType type = MotionType::kFixed;
+  Vec velocity = Vec::Zero();  // kTranslating
+  double omega = 0.0;          // kRotating: angular velocity, counter-clockwise [rad per time]
+  std::optional<Vec> centre;   // kRotating: the axis; default: the body's reference point
+  double start = 0.0;
+  double ramp_time = 0.0;
+  std::optional<double> duration;
+  bool operator==(const MotionSpec&) const = default;
+};
+
+// A solid body in the fluid (body_geometry.hpp), modelled by fixed ghost particles: a circle, a
+// NACA 4-digit profile (chord, angle of attack, closed trailing edge), or a closed polygon.
+enum class BodyShape { kCircle, kNaca, kPolygon };
+struct BodySpec {
+  std::string name;
+  BodyShape shape = BodyShape::kCircle;
+  Vec centre = Vec::Zero();  // circle: the centre; NACA: the mid-chord point
+  double radius = 0.0;       // circle
+  std::string naca;          // NACA: the four digits, e.g. "0012"
+  double chord = 0.0;        // NACA
+  double angle_of_attack = 0.0;  // NACA, degrees, positive nose up against a flow along +x
+  std::vector<Vec> points;       // polygon: the vertices, in order
+  WallCondition condition = WallCondition::kNoSlip;
+  MotionSpec motion;
+  bool operator==(const BodySpec&) const = default;
+};
+
+// The open channel of the seed paper (§III): inflow on the left side, outflow on the right
+// (open_boundary.hpp, Federico et al. 2012), an optional damping zone before the outflow
+// (damping.hpp).
+struct InflowSpec {
+  Vec velocity = Vec::Zero();  // the imposed velocity; default: the reference velocity along +x
+  double ramp_time = 0.0;      // rises smoothly from 0 over this time
+  bool operator==(const InflowSpec&) const = default;
+};
+struct OutflowSpec {
+  double pressure = 0.0;  // imposed on the outflow buffer
+  bool operator==(const OutflowSpec&) const = default;
+};
+struct DampingSpec {
+  double width = 0.0;       // of the zone before the outflow; default 5 reference lengths
+  double reynolds = 10.0;   // U L / ν reached at the outflow
+  bool operator==(const DampingSpec&) const = default;
+};
+
 struct Case {
   std::string name;
+  // Free text for the reader of the case (what it models, its domain and blockage); not used.
+  std::string description;
   double dx = 0.0;
   double end_time = 0.0;
   FluidSpec fluid;
@@ -113,6 +178,10 @@ struct Case {
   std::optional<ColumnSpec> column;
   std::vector<WallSpec> walls;
   std::vector<ProbeSpec> probes;
+  std::vector<BodySpec> bodies;
+  std::optional<InflowSpec> inflow;
+  std::optional<OutflowSpec> outflow;
+  std::optional<DampingSpec> damping;
   // The JSON the case was read from (overrides applied), kept for records and restarts.
   nlohmann::json source;
 

@@ -56,6 +56,10 @@ struct GhostPoint {
   // Σ W(r_j - r_I) V_j at r_I were the fluid to fill everything outside the solid (on the
   // lattice): the part of the support the solid itself takes away is not a dry point.
   double full_shepard = 1.0;
+  // The velocity and acceleration of the solid at r_w, added to those of the surface: a moving
+  // body whose points move differently (a rotation; bodies.hpp). Zero for the walls.
+  Vec velocity = Vec::Zero();
+  Vec acceleration = Vec::Zero();
 };
 
 // The condition and motion of one surface (a wall; later a body).
@@ -72,6 +76,9 @@ struct GhostBoundaryParams {
   // Γ_wet: the share of a full support's Shepard sum at r_I from which a ghost gets all of its
   // pressure correction.
   double wet_shepard = 0.5;
+  // Whether fluid particles missing since the start count as lost (lost_particles); not in an
+  // open channel, through which particles come and go.
+  bool count_missing = true;
 };
 
 // The ghost points of a solid: the nodes of the lattice whose coordinates along each axis are
@@ -103,6 +110,8 @@ class GhostBoundary final : public Module {
   void load(const Archive& a) override;
 
   const std::vector<GhostPoint>& ghosts() const { return ghosts_; }
+  // For a module that moves its ghosts with its body (bodies.hpp): it also moves their particles.
+  std::vector<GhostPoint>& ghosts() { return ghosts_; }
   std::vector<BoundarySurface>& surfaces() { return surfaces_; }
   // The particle index of ghost k, given the stage's rows.
   std::size_t particle_index(std::size_t rows, std::size_t k) const { return rows + offset_ + k; }

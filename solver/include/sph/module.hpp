@@ -4,12 +4,14 @@
 //
 //   per stage:  before_rates -> [continuity pass] -> after_renormalisation -> [momentum pass]
 //               -> after_rates -> [Runge–Kutta update]
-//   per step:   after_step (after shifting; may add or remove particles)
+//   per step:   max_time_step (after the first stage's rates, with the scheme's own limits),
+//               after_step (after shifting; may add or remove particles)
 //   per sample: add_to_sample, add_diagnostics; at the end: add_to_summary
 //
 // Hooks are called once per stage or step, never per particle.
 #pragma once
 
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
@@ -55,6 +57,11 @@ class Module {
   virtual void after_renormalisation(StageContext&) {}
   virtual void after_rates(StageContext&) {}
   virtual void after_step(StageContext&) {}
+  // The largest time step the module's model allows (an explicit term of its own, such as the
+  // extra viscosity of a damping zone), asked after the first stage's rates; infinity: none.
+  virtual double max_time_step(const StageContext&) const {
+    return std::numeric_limits<double>::infinity();
+  }
   virtual void add_to_sample(const StageContext&, Sample&) {}
   // Named whole-run values for the columns of diagnostics.csv (an energy balance, a particle
   // count), once per output interval, after add_to_sample; the same names every time.

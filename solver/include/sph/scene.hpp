@@ -48,6 +48,12 @@ struct Scene {
   Box grid;                       // what the neighbour cells cover (domain + solid margins)
   std::vector<Box> fluid_blocks;  // filled with a square lattice at t = 0
   bool free_surface = false;      // the fluid does not fill a closed or periodic domain
+  // An open channel (open_boundary.hpp): the inflow buffer lies left of the domain, the outflow
+  // buffer right of it, each `buffer_width` wide (whole spacings, at least the kernel support).
+  bool open_channel = false;
+  double buffer_width = 0.0;
+  // What the walls' ghosts line: the domain, extended over the buffers of an open channel.
+  Box wall_extent;
 
   std::optional<TaylorGreen> taylor_green;  // exact solution, where the case is one
   // Gravity with no component along a periodic axis: the fluid starts hydrostatic, and H, its

@@ -15,3 +15,8 @@ target_link_libraries(bench-taylor-green PRIVATE sph_solver sph_bench sph_warnin
 # Buchner wall-pressure history.
 add_executable(bench-dam-break dam_break_bench.cpp)
 target_link_libraries(bench-dam-break PRIVATE sph_solver sph_bench sph_warnings CLI11::CLI11)
+
+# Cylinder at Re = 100: C_D, C_L amplitude and St against resolution (speed against error),
+# and C_D, C_L against time with the references' band.
+add_executable(bench-cylinder cylinder_bench.cpp)
+target_link_libraries(bench-cylinder PRIVATE sph_solver sph_bench sph_warnings CLI11::CLI11)

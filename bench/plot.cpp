@@ -131,6 +131,7 @@ void write_png(const Plot& plot, const std::filesystem::path& path, int width, i
     }
     if (!s.markers) cairo_stroke(cr);
     cairo_restore(cr);
+    if (s.label.empty()) continue;  // a series without a legend entry
     cairo_set_source_rgb(cr, s.rgb[0], s.rgb[1], s.rgb[2]);
     if (s.markers) {
       cairo_arc(cr, left + 25, legend_y - 4, 3.5, 0, 2 * M_PI);

@@ -10,7 +10,7 @@
 namespace sph::bench {
 
 struct Series {
-  std::string label;
+  std::string label;  // empty: no legend entry
   std::vector<double> x, y;
   bool markers = false;  // points instead of a line
   std::array<double, 3> rgb{0.0, 0.0, 0.0};

@@ -17,9 +17,7 @@ namespace {
 class PointGrid {
  public:
   explicit PointGrid(double cell) : inv_(1.0 / cell) {}
-  void add(const Vec& x) {
-    cells_[key(cell(x[0]), cell(x[1]))].push_back(x);
-  }
+  void add(const Vec& x) { cells_[key(cell(x[0]), cell(x[1]))].push_back(x); }
   // True when some point lies closer than r (<= the cell size) to x.
   bool near(const Vec& x, double r) const {
     const long cx = cell(x[0]), cy = cell(x[1]);
@@ -37,7 +35,9 @@ class PointGrid {
 
  private:
   long cell(double v) const { return static_cast<long>(std::floor(v * inv_)); }
-  static long long key(long x, long y) { return (static_cast<long long>(x) << 32) ^ (y & 0xffffffffLL); }
+  static long long key(long x, long y) {
+    return (static_cast<long long>(x) << 32) ^ (y & 0xffffffffLL);
+  }
   double inv_;
   std::unordered_map<long long, std::vector<Vec>> cells_;
 };
@@ -339,8 +339,8 @@ std::unique_ptr<GhostBoundary> make_ghost_boundary(const Scene& scene, Bodies* b
   const auto& walls = scene.input.walls;
   if (!walls.empty()) {
     auto tank = std::make_shared<TankWalls>(scene.wall_extent, walls);
-    ghosts = ghost_lattice(*tank, tank->lattice_coordinates(scene.dx, kernel.support), kernel,
-                           scene.dx);
+    ghosts =
+        ghost_lattice(*tank, tank->lattice_coordinates(scene.dx, kernel.support), kernel, scene.dx);
     for (const auto& w : walls) surfaces.push_back({w.condition, w.velocity, Vec::Zero()});
     solids->add(tank, static_cast<int>(walls.size()));
   }
@@ -350,8 +350,8 @@ std::unique_ptr<GhostBoundary> make_ghost_boundary(const Scene& scene, Bodies* b
     for (std::size_t b = 0; b < bodies->count(); ++b) {
       first_ghost.push_back(ghosts.size());
       const BodyGeometry& g = bodies->geometry(b);
-      const auto points = ghost_points(g, body_ghost_positions(g, scene.dx, kernel.support),
-                                       kernel, scene.dx, static_cast<int>(surfaces.size()));
+      const auto points = ghost_points(g, body_ghost_positions(g, scene.dx, kernel.support), kernel,
+                                       scene.dx, static_cast<int>(surfaces.size()));
       ghosts.insert(ghosts.end(), points.begin(), points.end());
       surfaces.push_back({bodies->spec(b).condition, Vec::Zero(), Vec::Zero()});
       solids->add(bodies->shared_geometry(b), 1);

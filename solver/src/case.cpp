@@ -263,9 +263,8 @@ std::vector<BodySpec> read_bodies(const nlohmann::json& v, const std::string& pa
     JsonReader r(v[k], path + "/" + std::to_string(k));
     BodySpec b;
     b.name = r.string("name");
-    r.require(
-        !b.name.empty() && b.name.find_first_of(",\n\"") == std::string::npos, "name",
-        "must be a non-empty name without commas or quotes");
+    r.require(!b.name.empty() && b.name.find_first_of(",\n\"") == std::string::npos, "name",
+              "must be a non-empty name without commas or quotes");
     for (const auto& o : bodies) r.require(o.name != b.name, "name", "is taken by another body");
     const std::string shape = r.choice("shape", {"circle", "naca", "polygon"});
     // A box that holds the body, to check that it lies in the domain.
@@ -396,7 +395,8 @@ Case Case::from_json(const nlohmann::json& j) {
   if (c.inflow) {
     if (c.domain.periodic[0]) throw CaseError("/inflow", "needs a domain not periodic along x");
     for (const auto& w : c.walls) {
-      if (w.axis == 0) throw CaseError("/walls", "the left and right sides are open (inflow, outflow)");
+      if (w.axis == 0)
+        throw CaseError("/walls", "the left and right sides are open (inflow, outflow)");
     }
   }
   if (c.damping) {

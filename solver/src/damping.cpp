@@ -13,8 +13,8 @@ Damping::Damping(const Scene& scene)
       nu_(scene.input.fluid.nu),
       reynolds_(scene.input.damping->reynolds),
       h_(scene.h) {
-  nu_zone_ = std::max(nu_, scene.input.reference.velocity * scene.input.reference.length /
-                               reynolds_);
+  nu_zone_ =
+      std::max(nu_, scene.input.reference.velocity * scene.input.reference.length / reynolds_);
 }
 
 double Damping::extra_viscosity(double x) const {

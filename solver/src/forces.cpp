@@ -21,8 +21,7 @@ constexpr double kClSmoothing = 0.25;
 }  // namespace
 
 std::vector<double> vorticity(const Particles& particles, const NeighbourSearch& neighbours,
-                              const Physics& physics, const StageFields& fields,
-                              std::size_t rows) {
+                              const Physics& physics, const StageFields& fields, std::size_t rows) {
   static_assert(kDim == 2, "the pass is written out for 2D");
   const std::size_t n = particles.size();
   std::vector<double> w(n, 0.0);
@@ -77,8 +76,8 @@ std::vector<double> vorticity(const Particles& particles, const NeighbourSearch&
 }
 
 std::optional<Vec> interpolate_velocity(const Particles& particles,
-                                        const NeighbourSearch& neighbours,
-                                        const Physics& physics, const Vec& x) {
+                                        const NeighbourSearch& neighbours, const Physics& physics,
+                                        const Vec& x) {
   const Periodicity per = neighbours.periodicity();
   const WendlandC2& kernel = physics.kernel;
   MlsMoments mom;
@@ -116,6 +115,7 @@ Forces::Forces(const Scene& scene, const Bodies& bodies, std::filesystem::path o
   cl_.assign(nb, {});
   cdp_.assign(nb, {});
   cdv_.assign(nb, {});
+  lw_.assign(nb, {});
 }
 
 Forces::~Forces() = default;
@@ -128,8 +128,10 @@ BodyForce Forces::stage_force(const StageContext& ctx, std::size_t b) const {
   const Particles& p = ctx.particles;
   const StageFields& f = ctx.fields;
   const std::size_t rows = ctx.rows;
-  const std::uint32_t g0 = static_cast<std::uint32_t>(ghosts->particle_index(rows, bodies_.ghost_begin(b)));
-  const std::uint32_t g1 = static_cast<std::uint32_t>(ghosts->particle_index(rows, bodies_.ghost_end(b)));
+  const std::uint32_t g0 =
+      static_cast<std::uint32_t>(ghosts->particle_index(rows, bodies_.ghost_begin(b)));
+  const std::uint32_t g1 =
+      static_cast<std::uint32_t>(ghosts->particle_index(rows, bodies_.ghost_end(b)));
   const bool separate = f.separate_viscous_velocity;
   const double* __restrict x = p.r[0].data();
   const double* __restrict y = p.r[1].data();
@@ -247,11 +249,12 @@ void Forces::add_to_sample(const StageContext& ctx, Sample& sample) {
   const std::size_t nb = bodies_.count();
   for (std::size_t b = 0; b < nb; ++b) recirculation_[b] = recirculation_length(ctx, b);
   if (interval_ <= 0) return;  // no step since the last sample (t = 0)
+  for (std::size_t b = 0; b < nb; ++b) lw_[b].push_back(recirculation_[b]);
   const double scale = 2.0 / (rho0_ * u_ref_ * u_ref_ * l_ref_) / interval_;
   if (!out_dir_.empty() && !csv_) {
-    csv_ = std::make_unique<CsvFile>(out_dir_ / "coefficients.csv",
-                                     std::vector<std::string>{"t", "body", "cd", "cl", "cd_p", "cd_v"},
-                                     resume_time_);
+    csv_ = std::make_unique<CsvFile>(
+        out_dir_ / "coefficients.csv",
+        std::vector<std::string>{"t", "body", "cd", "cl", "cd_p", "cd_v"}, resume_time_);
   }
   const bool write = csv_ && sample.t > last_row_t_;
   t_.push_back(sample.t);
@@ -298,8 +301,17 @@ void Forces::add_to_summary(nlohmann::json& summary) const {
     j["body"] = bodies_.spec(b).name;
     j["samples"] = t_.size();
     j["cl_smoothing"] = kClSmoothing * l_ref_ / u_ref_;
-    j["recirculation_length"] =
-        a.periodic ? nlohmann::json() : nlohmann::json(recirculation_[b] / l_ref_);
+    // The instantaneous L_w flickers by a few Δx with the particles next to the axis: the
+    // mean over the window of cd_final.
+    double lw = 0.0;
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < t_.size() && k < lw_[b].size(); ++k) {
+      if (t_[k] < a.final_start) continue;
+      lw += lw_[b][k];
+      ++n;
+    }
+    lw = n > 0 ? lw / static_cast<double>(n) : recirculation_[b];
+    j["recirculation_length"] = a.periodic ? nlohmann::json() : nlohmann::json(lw / l_ref_);
     j["reference"] = {{"velocity", u_ref_}, {"length", l_ref_}, {"rho0", rho0_}};
     if (b == 0) summary["coefficients"] = j;
     by_body[bodies_.spec(b).name] = j;
@@ -339,8 +351,8 @@ void Forces::write_surface_pressure(const StageContext& ctx) {
 
 std::vector<SnapshotField> Forces::snapshot_fields(const StageContext& ctx) {
   write_surface_pressure(ctx);
-  return {{"vorticity",
-           vorticity(ctx.particles, ctx.neighbours, ctx.physics, ctx.fields, ctx.rows)}};
+  return {
+      {"vorticity", vorticity(ctx.particles, ctx.neighbours, ctx.physics, ctx.fields, ctx.rows)}};
 }
 
 void Forces::save(Archive& a) const {
@@ -351,9 +363,9 @@ void Forces::save(Archive& a) const {
     a.put("cl_" + k, cl_[b]);
     a.put("cdp_" + k, cdp_[b]);
     a.put("cdv_" + k, cdv_[b]);
-    a.put("impulse_" + k,
-          std::vector<double>{impulse_[b].pressure[0], impulse_[b].pressure[1],
-                              impulse_[b].viscous[0], impulse_[b].viscous[1]});
+    a.put("lw_" + k, lw_[b]);
+    a.put("impulse_" + k, std::vector<double>{impulse_[b].pressure[0], impulse_[b].pressure[1],
+                                              impulse_[b].viscous[0], impulse_[b].viscous[1]});
   }
   a.put("interval", interval_);
   a.put("step_start", step_start_);
@@ -369,6 +381,7 @@ void Forces::load(const Archive& a) {
     cl_[b] = a.doubles("cl_" + k);
     cdp_[b] = a.doubles("cdp_" + k);
     cdv_[b] = a.doubles("cdv_" + k);
+    lw_[b] = a.doubles("lw_" + k);
     const auto& imp = a.doubles("impulse_" + k);
     impulse_[b].pressure = Vec(imp.at(0), imp.at(1));
     impulse_[b].viscous = Vec(imp.at(2), imp.at(3));

@@ -150,8 +150,8 @@ void GhostBoundary::rebuild_lists(const StageContext& ctx) {
   for (std::size_t k = 0; k < n; ++k) {
     if (seen_[k]) continue;
     const std::size_t g = first + k;
-    const Vec uw = surfaces_[static_cast<std::size_t>(ghosts_[k].surface)].velocity +
-                   ghosts_[k].velocity;
+    const Vec uw =
+        surfaces_[static_cast<std::size_t>(ghosts_[k].surface)].velocity + ghosts_[k].velocity;
     pw.rho[g] = ctx.physics.rho0;
     pw.m[g] = ctx.physics.rho0 * cell_volume_;
     for (int d = 0; d < kDim; ++d) {

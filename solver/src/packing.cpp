@@ -7,10 +7,10 @@
 namespace sph {
 namespace {
 
-constexpr double kDamping = 0.2;   // β
-constexpr double kStep = 0.25;     // Δτ c_b / h
-constexpr double kMoveCap = 0.1;   // largest move per iteration, in Δx
-constexpr double kSkin = 0.5;      // of the packing's own neighbour list, in Δx
+constexpr double kDamping = 0.2;  // β
+constexpr double kStep = 0.25;    // Δτ c_b / h
+constexpr double kMoveCap = 0.1;  // largest move per iteration, in Δx
+constexpr double kSkin = 0.5;     // of the packing's own neighbour list, in Δx
 
 // The packing's particles: those that move, [0, moving), then those held fixed.
 struct PackSet {
@@ -123,14 +123,14 @@ PackingReport pack_particles(Particles& particles, const Scene& scene, const Phy
     Vec r = q.position(k);
     // A particle that got into a body goes back to its mirror image.
     for (std::size_t b = 0; b < bodies.count(); ++b) {
-      if (const auto m = bodies.geometry(b).mirror(r)) r = m->wall_point + m->map * (r - m->wall_point);
+      if (const auto m = bodies.geometry(b).mirror(r))
+        r = m->wall_point + m->map * (r - m->wall_point);
     }
     const std::size_t i = set.source[k];
     particles.r[0][i] = r[0];
     particles.r[1][i] = r[1];
   }
-  report.wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
 }
 

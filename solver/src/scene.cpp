@@ -100,7 +100,8 @@ Scene make_scene(const Case& c) {
     double reach = b.radius + b.chord;
     for (const Vec& q : b.points) reach = std::max(reach, (q - b.centre).norm());
     const Vec axis = m.centre.value_or(b.centre);
-    s.u_max = std::max(s.u_max, m.velocity.norm() + std::abs(m.omega) * ((axis - b.centre).norm() + reach));
+    s.u_max = std::max(s.u_max,
+                       m.velocity.norm() + std::abs(m.omega) * ((axis - b.centre).norm() + reach));
   }
   const double g = s.body_force.norm();
   // Gravity along a periodic axis drives a flow (a channel) and has no hydrostatic state.

@@ -26,3 +26,11 @@ sph_add_test(wall_slip_tests LABELS physics
 sph_add_test(still_water_tests LABELS physics
   SOURCES still_water_test.cpp
   LIBS sph_solver)
+
+sph_add_test(body_tests LABELS unit
+  SOURCES body_geometry_test.cpp
+  LIBS sph_solver)
+
+sph_add_test(open_channel_tests LABELS physics
+  SOURCES open_channel_test.cpp
+  LIBS sph_solver)

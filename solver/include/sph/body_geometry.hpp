@@ -41,9 +41,7 @@ class BodyGeometry : public Solid {
   const Vec& position() const { return position_; }
   double angle() const { return angle_; }
 
-  double signed_distance(const Vec& x) const {
-    return local_signed_distance(to_local(x));
-  }
+  double signed_distance(const Vec& x) const { return local_signed_distance(to_local(x)); }
   SurfacePoint nearest(const Vec& x) const;
   // Points about `spacing` apart along the surface, counter-clockwise, with their normals.
   std::vector<SurfacePoint> outline(double spacing) const;
@@ -110,10 +108,10 @@ class Polygon : public BodyGeometry {
   // The nearest point on the edges, its distance and the edge (or vertex) normal there.
   SurfacePoint closest(const Vec& x, double& distance) const;
 
-  std::vector<Vec> vertices_;       // counter-clockwise
-  std::vector<Vec> edge_normals_;   // outward, of edge k (vertex k to k + 1)
-  std::vector<Vec> vertex_normals_; // the mean of the two edges' normals
-  Vec lo_, hi_;                     // bounding box, own frame
+  std::vector<Vec> vertices_;        // counter-clockwise
+  std::vector<Vec> edge_normals_;    // outward, of edge k (vertex k to k + 1)
+  std::vector<Vec> vertex_normals_;  // the mean of the two edges' normals
+  Vec lo_, hi_;                      // bounding box, own frame
   double radius_ = 0.0;
 };
 

@@ -133,10 +133,10 @@ enum class BodyShape { kCircle, kNaca, kPolygon };
 struct BodySpec {
   std::string name;
   BodyShape shape = BodyShape::kCircle;
-  Vec centre = Vec::Zero();  // circle: the centre; NACA: the mid-chord point
-  double radius = 0.0;       // circle
-  std::string naca;          // NACA: the four digits, e.g. "0012"
-  double chord = 0.0;        // NACA
+  Vec centre = Vec::Zero();      // circle: the centre; NACA: the mid-chord point
+  double radius = 0.0;           // circle
+  std::string naca;              // NACA: the four digits, e.g. "0012"
+  double chord = 0.0;            // NACA
   double angle_of_attack = 0.0;  // NACA, degrees, positive nose up against a flow along +x
   std::vector<Vec> points;       // polygon: the vertices, in order
   WallCondition condition = WallCondition::kNoSlip;
@@ -157,8 +157,8 @@ struct OutflowSpec {
   bool operator==(const OutflowSpec&) const = default;
 };
 struct DampingSpec {
-  double width = 0.0;       // of the zone before the outflow; default 5 reference lengths
-  double reynolds = 10.0;   // U L / ν reached at the outflow
+  double width = 0.0;      // of the zone before the outflow; default 5 reference lengths
+  double reynolds = 10.0;  // U L / ν reached at the outflow
   bool operator==(const DampingSpec&) const = default;
 };
 

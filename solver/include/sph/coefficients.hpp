@@ -20,9 +20,9 @@
 namespace sph {
 
 struct CoefficientAnalysisParams {
-  double length = 1.0;    // L of St = f L / U
-  double velocity = 1.0;  // U
-  double smoothing = 0.0;     // width of the moving average of C_L, in time; 0: none
+  double length = 1.0;     // L of St = f L / U
+  double velocity = 1.0;   // U
+  double smoothing = 0.0;  // width of the moving average of C_L, in time; 0: none
   double min_amplitude = 0.02;
   double tolerance = 0.1;
   double final_fraction = 0.1;

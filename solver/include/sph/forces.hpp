@@ -27,7 +27,8 @@
 // Recirculation length L_w, each output interval: behind the body along the line y = y_b
 // through its reference point, from its rear point x_r (where the line leaves the body), to
 // the first point where the interpolated u_x turns positive again after a run of negative
-// values that starts within one L of x_r; 0 where there is no reverse flow.
+// values that starts within one L of x_r; 0 where there is no reverse flow. summary.json gives
+// its mean over the window of cd_final.
 #pragma once
 
 #include <filesystem>
@@ -45,14 +46,13 @@ namespace sph {
 // renormalisation pass, the identity where there is none); ghosts contribute their viscous
 // (ASM) velocity where the fields have one. One value per particle, zero but for [0, rows).
 std::vector<double> vorticity(const Particles& particles, const NeighbourSearch& neighbours,
-                              const Physics& physics, const StageFields& fields,
-                              std::size_t rows);
+                              const Physics& physics, const StageFields& fields, std::size_t rows);
 
 // The velocity at x interpolated from the fluid particles (first-order MLS, Shepard where that
 // is ill-posed); nullopt where no fluid is near.
 std::optional<Vec> interpolate_velocity(const Particles& particles,
-                                        const NeighbourSearch& neighbours,
-                                        const Physics& physics, const Vec& x);
+                                        const NeighbourSearch& neighbours, const Physics& physics,
+                                        const Vec& x);
 
 struct BodyForce {
   Vec pressure = Vec::Zero();
@@ -101,6 +101,7 @@ class Forces final : public Module {
   // History, per body: t, C_D, C_L, C_D,p, C_D,v.
   std::vector<double> t_;
   std::vector<std::vector<double>> cd_, cl_, cdp_, cdv_;
+  std::vector<std::vector<double>> lw_;  // L_w at each sample, per body
 };
 
 }  // namespace sph

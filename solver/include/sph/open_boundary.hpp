@@ -75,8 +75,8 @@ class OpenBoundary final : public Module {
   std::vector<Vec> created_;
   std::vector<double> created_rho_, created_m_;
 
-  double mass_in_ = 0.0;   // became fluid at the inlet
-  double mass_out_ = 0.0;  // removed at the outlet
+  double mass_in_ = 0.0;    // became fluid at the inlet
+  double mass_out_ = 0.0;   // removed at the outlet
   double mass_back_ = 0.0;  // fluid pushed back into the inflow buffer, removed
   std::int64_t created_count_ = 0, removed_count_ = 0, back_count_ = 0;
   // Means of the buffer fluxes over the samples of the run's second half.

@@ -1,0 +1,118 @@
+// Open channel (open_boundary.hpp), bodies and forces (forces.hpp) on short, coarse runs:
+//   - an empty channel keeps its particle count and a uniform flow, mass flux in = out;
+//   - a body at rest in fluid at rest feels no force;
+//   - a cylinder at Re = 20 feels a drag of the right order and no lift (a symmetric body at
+//     zero angle: the forces of its two halves cancel).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "channel_cases.hpp"
+#include "sph/case.hpp"
+#include "sph/scene.hpp"
+#include "sph/simulation.hpp"
+
+namespace sph {
+namespace {
+
+using nlohmann::json;
+
+class Collector : public Observer {
+ public:
+  void on_sample(const Sample& s) override { samples.push_back(s); }
+  std::vector<Sample> samples;
+};
+
+json run_case(const json& j, Collector& rec) {
+  Simulation sim = assemble(make_scene(Case::from_json(j)));
+  RunControl control;
+  EXPECT_EQ(sim.run(rec, control), RunOutcome::kFinished);
+  return sim.summary();
+}
+
+TEST(OpenChannel, EmptyChannelKeepsAUniformFlowAndItsParticleCount) {
+  // Fluid moving at U from the start, the inflow imposing U: the flow must stay uniform, the
+  // particles that leave be replaced, and the mass fluxes through both ends be ρ0 U H.
+  const double dx = 0.05, width = 1.0;
+  json j = test::channel_case(dx, 2.0, 100.0, 0.0, 3.0, width, false);
+  j["initial"] = {{"flow", "uniform"}, {"velocity", {1.0, 0.0}}};
+  j["inflow"] = {{"ramp_time", 0.0}};
+  Simulation sim = assemble(make_scene(Case::from_json(j)));
+  auto fluid_count = [&] {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < sim.rows(); ++i) n += sim.particles().kind[i] == Kind::kFluid;
+    return n;
+  };
+  const std::size_t n0 = fluid_count();
+  Collector rec;
+  RunControl control;
+  ASSERT_EQ(sim.run(rec, control), RunOutcome::kFinished);
+  const json s = sim.summary();
+  const std::size_t n1 = fluid_count();
+  const double per_column = width / dx;
+  // Within one column of the lattice.
+  EXPECT_NEAR(static_cast<double>(n1), static_cast<double>(n0), per_column + 0.5);
+  const double nominal = s["open_boundary"]["mass_flux_nominal"].get<double>();
+  EXPECT_NEAR(nominal, 1.0, 1e-12);
+  EXPECT_NEAR(s["open_boundary"]["mass_flux_in_mean"].get<double>(), nominal, 0.02 * nominal);
+  EXPECT_NEAR(s["open_boundary"]["mass_flux_out_mean"].get<double>(), nominal, 0.02 * nominal);
+  // Two channel lengths went through: created and removed particles match.
+  const double created = s["open_boundary"]["created"].get<double>();
+  const double removed = s["open_boundary"]["removed"].get<double>();
+  EXPECT_GT(created, 1.5 * n0);
+  EXPECT_NEAR(created, removed, 2.0 * per_column);
+  const Particles& p = sim.particles();
+  double worst_u = 0.0, worst_v = 0.0;
+  for (std::size_t i = 0; i < sim.rows(); ++i) {
+    if (p.kind[i] != Kind::kFluid) continue;
+    worst_u = std::max(worst_u, std::abs(p.u[0][i] - 1.0));
+    worst_v = std::max(worst_v, std::abs(p.u[1][i]));
+  }
+  EXPECT_LT(worst_u, 0.03);
+  EXPECT_LT(worst_v, 0.03);
+  EXPECT_EQ(s["diagnostics"]["lost_particles"].get<double>(), 0.0);
+}
+
+TEST(Forces, BodyAtRestInFluidAtRestFeelsNoForce) {
+  // A closed box (walls all round), no inflow: nothing moves, so no force.
+  json j = test::channel_case(0.1, 1.0, 20.0, -2.0, 3.0, 4.0);
+  j.erase("inflow");
+  j.erase("outflow");
+  j["walls"] = {{{"side", "bottom"}}, {{"side", "top"}}, {{"side", "left"}}, {{"side", "right"}}};
+  Collector rec;
+  const json s = run_case(j, rec);
+  ASSERT_FALSE(rec.samples.empty());
+  for (const Sample& sample : rec.samples) {
+    ASSERT_EQ(sample.bodies.size(), 1u);
+    EXPECT_LT(std::abs(sample.bodies[0].cd), 1e-6) << "t = " << sample.t;
+    EXPECT_LT(std::abs(sample.bodies[0].cl), 1e-6) << "t = " << sample.t;
+  }
+  EXPECT_LT(s["diagnostics"]["max_speed"].get<double>(), 1e-6);
+}
+
+TEST(Forces, CylinderAtRe20HasDragOfTheRightOrderAndNoLift) {
+  // D/Δx = 10, a short channel (blockage 1/8), to t = 8 D/U: the wake is still growing and the
+  // drag is above its steady value (2.05 unconfined; more with this blockage), but it must be
+  // positive, of that order, split into a pressure and a viscous part both pushing downstream,
+  // and the lift of the symmetric flow must vanish.
+  json j = test::channel_case(0.1, 8.0, 20.0, -4.0, 10.0, 8.0);
+  j["damping"] = {{"width", 3.0}};
+  Collector rec;
+  const json s = run_case(j, rec);
+  const json& c = s["coefficients"];
+  const double cd = c["cd_final"].get<double>();
+  EXPECT_GT(cd, 1.6);
+  EXPECT_LT(cd, 3.5);
+  ASSERT_FALSE(rec.samples.empty());
+  const auto& last = rec.samples.back().bodies.at(0);
+  EXPECT_GT(last.cd_pressure, 0.3);
+  EXPECT_GT(last.cd_viscous, 0.3);
+  for (const Sample& sample : rec.samples) {
+    for (const auto& b : sample.bodies) EXPECT_LT(std::abs(b.cl), 0.01) << "t = " << sample.t;
+  }
+  // A steady wake forms behind it.
+  EXPECT_GT(c["recirculation_length"].get<double>(), 0.3);
+}
+
+}  // namespace
+}  // namespace sph

@@ -25,10 +25,21 @@ Diagnostics compute_diagnostics(const Particles& particles, const NeighbourSearc
   double ke = 0, mass = 0, px = 0, py = 0, vmax = 0, dmax = 0, disorder = 0;
   double closest2 = kernel.support2;
   const double half_dx2 = 0.25 * physics.dx * physics.dx;
-  std::size_t fluid = 0, clustered = 0;
+  std::size_t fluid = 0, clustered = 0, sparse = 0;
+  // The neighbours a particle of a square lattice of spacing Δx has within the support (itself
+  // left out); a void is where fewer than half of them are left.
+  const int reach = static_cast<int>(std::ceil(kernel.support / physics.dx));
+  std::size_t lattice = 0;
+  for (int a = -reach; a <= reach; ++a) {
+    for (int b = -reach; b <= reach; ++b) {
+      const double r2 = physics.dx * physics.dx * (a * a + b * b);
+      if ((a != 0 || b != 0) && r2 < kernel.support2) ++lattice;
+    }
+  }
+  const std::size_t sparse_below = lattice / 2;
 #pragma omp parallel for schedule(static) reduction(+ : ke, mass, px, py, disorder, fluid, \
-                                                        clustered) reduction(max : vmax, dmax) \
-    reduction(min : closest2)
+                                                        clustered, sparse) \
+    reduction(max : vmax, dmax) reduction(min : closest2)
   for (std::size_t i = 0; i < rows; ++i) {
     if (kind[i] != Kind::kFluid) continue;
     ++fluid;
@@ -40,12 +51,14 @@ Diagnostics compute_diagnostics(const Particles& particles, const NeighbourSearc
     vmax = std::max(vmax, std::sqrt(speed2));
     dmax = std::max(dmax, std::abs(rho[i] / physics.rho0 - 1.0));
     double sx = 0, sy = 0, nearest2 = kernel.support2;
+    std::size_t count = 0;
     for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
       const std::uint32_t j = idx[k];
       const double dx = per.delta(0, x[j] - x[i]);
       const double dy = per.delta(1, y[j] - y[i]);
       const double r2 = dx * dx + dy * dy;
       if (r2 >= kernel.support2) continue;
+      if (j != i) ++count;
       if (kind[j] == Kind::kFluid) nearest2 = std::min(nearest2, r2);
       const double f = kernel.f(std::sqrt(r2)) * m[j] / rho[j];
       sx -= f * dx;
@@ -54,6 +67,7 @@ Diagnostics compute_diagnostics(const Particles& particles, const NeighbourSearc
     disorder += std::sqrt(sx * sx + sy * sy) * kernel.h;
     closest2 = std::min(closest2, nearest2);
     if (nearest2 < half_dx2) ++clustered;
+    if (count < sparse_below) ++sparse;
   }
   Diagnostics d;
   d.particles = fluid;
@@ -66,6 +80,7 @@ Diagnostics compute_diagnostics(const Particles& particles, const NeighbourSearc
   d.min_spacing = std::sqrt(closest2) / physics.dx;
   d.clustered_fraction =
       fluid > 0 ? static_cast<double>(clustered) / static_cast<double>(fluid) : 0.0;
+  d.void_fraction = fluid > 0 ? static_cast<double>(sparse) / static_cast<double>(fluid) : 0.0;
   return d;
 }
 
@@ -81,7 +96,8 @@ nlohmann::json to_json(const Diagnostics& d) {
           {"max_density_deviation", d.max_density_deviation},
           {"disorder", d.disorder},
           {"min_spacing", d.min_spacing},
-          {"clustered_fraction", d.clustered_fraction}};
+          {"clustered_fraction", d.clustered_fraction},
+          {"void_fraction", d.void_fraction}};
 }
 
 std::vector<std::string> diagnostics_columns() {
@@ -97,7 +113,8 @@ std::vector<std::string> diagnostics_columns() {
           "max_density_deviation",
           "disorder",
           "min_spacing",
-          "clustered_fraction"};
+          "clustered_fraction",
+          "void_fraction"};
 }
 
 std::vector<double> to_csv_row(const Diagnostics& d) {
@@ -113,7 +130,8 @@ std::vector<double> to_csv_row(const Diagnostics& d) {
           d.max_density_deviation,
           d.disorder,
           d.min_spacing,
-          d.clustered_fraction};
+          d.clustered_fraction,
+          d.void_fraction};
 }
 
 nlohmann::json to_json(const Sample& s) {

@@ -56,11 +56,12 @@ TEST(OpenChannel, EmptyChannelKeepsAUniformFlowAndItsParticleCount) {
   EXPECT_NEAR(nominal, 1.0, 1e-12);
   EXPECT_NEAR(s["open_boundary"]["mass_flux_in_mean"].get<double>(), nominal, 0.02 * nominal);
   EXPECT_NEAR(s["open_boundary"]["mass_flux_out_mean"].get<double>(), nominal, 0.02 * nominal);
-  // Two channel lengths went through: created and removed particles match.
+  // U t H / Δx² particles came in (two thirds of the channel), as many went out.
   const double created = s["open_boundary"]["created"].get<double>();
   const double removed = s["open_boundary"]["removed"].get<double>();
-  EXPECT_GT(created, 1.5 * n0);
-  EXPECT_NEAR(created, removed, 2.0 * per_column);
+  const double through = 1.0 * 2.0 * width / (dx * dx);
+  EXPECT_NEAR(created, through, per_column + 0.5);
+  EXPECT_NEAR(removed, through, 2.0 * per_column);
   const Particles& p = sim.particles();
   double worst_u = 0.0, worst_v = 0.0;
   for (std::size_t i = 0; i < sim.rows(); ++i) {
@@ -71,6 +72,8 @@ TEST(OpenChannel, EmptyChannelKeepsAUniformFlowAndItsParticleCount) {
   EXPECT_LT(worst_u, 0.03);
   EXPECT_LT(worst_v, 0.03);
   EXPECT_EQ(s["diagnostics"]["lost_particles"].get<double>(), 0.0);
+  // No gap opens at the inlet, where the new particles join the fluid.
+  EXPECT_EQ(s["diagnostics"]["void_fraction"].get<double>(), 0.0);
 }
 
 TEST(Forces, BodyAtRestInFluidAtRestFeelsNoForce) {
@@ -83,7 +86,8 @@ TEST(Forces, BodyAtRestInFluidAtRestFeelsNoForce) {
   const json s = run_case(j, rec);
   ASSERT_FALSE(rec.samples.empty());
   for (const Sample& sample : rec.samples) {
-    ASSERT_EQ(sample.bodies.size(), 1u);
+    if (sample.t == 0.0) continue;  // no interval yet, no coefficients
+    ASSERT_EQ(sample.bodies.size(), 1u) << "t = " << sample.t;
     EXPECT_LT(std::abs(sample.bodies[0].cd), 1e-6) << "t = " << sample.t;
     EXPECT_LT(std::abs(sample.bodies[0].cl), 1e-6) << "t = " << sample.t;
   }

@@ -33,6 +33,12 @@ struct Diagnostics {
   // than Δx / 2.
   double min_spacing = 0.0;
   double clustered_fraction = 0.0;
+  // Voids, the other mark of the tensile instability (the fluid tearing open where the
+  // pressure is negative, seed paper §III-A): the share of fluid particles with fewer than half
+  // the neighbours (of any kind, within the support) that a particle of a square lattice of
+  // spacing Δx has. Zero in a fluid that fills its domain without gaps; at a free surface the
+  // outermost layer counts too.
+  double void_fraction = 0.0;
 };
 
 // The diagnostics of the fluid particles among [0, rows); needs a neighbour list valid for the

@@ -3,13 +3,21 @@
 # defaults (data in $XDG_DATA_HOME/sph or ~/.local/share/sph, SQLite, 127.0.0.1:7878) unless one
 # already runs there, submits a case with `sphctl submit ... --watch` to follow it live, says
 # where its snapshots are, and stops the daemon it started.
-# Usage: scripts/demo.sh [CASE.json [--set KEY=VALUE ...]]   (default: cases/taylor_green.json)
+# Usage: scripts/demo.sh [CASE.json [--set KEY=VALUE ...]]
+# Default: the Re = 100 cylinder, coarsened to D/dx = 10 and cut to t U/D = 30 so that it runs in a
+# few minutes on 2 cores (C_D, C_L stream live; the shedding starts near the end).
+# The shipped resolution and length: scripts/demo.sh cases/cylinder_re100.json
 # SKIP_SETUP=1 skips the install and build; BUILD_DIR (default build) names the build folder.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR=${BUILD_DIR:-build}
-CASE=${1:-cases/taylor_green.json}
-[ $# -gt 0 ] && shift
+if [ $# -gt 0 ]; then
+  CASE=$1
+  shift
+else
+  CASE=cases/cylinder_re100.json
+  set -- --set dx=0.1 --set end_time=30
+fi
 
 if [ "${SKIP_SETUP:-}" != 1 ]; then scripts/setup.sh "$BUILD_DIR"; fi
 SPHD=$BUILD_DIR/server/sphd

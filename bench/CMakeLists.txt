@@ -4,7 +4,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 # Tables (stdout + CSV) and plots (Cairo), shared by the benchmarks.
-add_library(sph_bench STATIC plot.cpp bench_table.cpp)
+add_library(sph_bench STATIC plot.cpp particle_picture.cpp bench_table.cpp)
 target_link_libraries(sph_bench PUBLIC PkgConfig::CAIRO fmt::fmt PRIVATE sph_warnings)
 
 # Taylor–Green vortex: speed against error at four resolutions, one against two threads.
@@ -20,3 +20,8 @@ target_link_libraries(bench-dam-break PRIVATE sph_solver sph_bench sph_warnings 
 # and C_D, C_L against time with the references' band.
 add_executable(bench-cylinder cylinder_bench.cpp)
 target_link_libraries(bench-cylinder PRIVATE sph_solver sph_bench sph_warnings CLI11::CLI11)
+
+# The seed's hard case: NACA0010 at Re = 10 000, alpha = 30 deg, with and without TIC: the void
+# measure over time and pictures coloured by vorticity.
+add_executable(bench-naca-tic naca_tic_bench.cpp)
+target_link_libraries(bench-naca-tic PRIVATE sph_solver sph_bench sph_warnings CLI11::CLI11)

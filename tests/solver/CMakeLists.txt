@@ -34,3 +34,7 @@ sph_add_test(body_tests LABELS unit
 sph_add_test(open_channel_tests LABELS physics
   SOURCES open_channel_test.cpp
   LIBS sph_solver)
+
+sph_add_test(tic_stability_tests LABELS physics
+  SOURCES tic_stability_test.cpp
+  LIBS sph_solver)

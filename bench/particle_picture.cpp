@@ -1,0 +1,46 @@
+#include "particle_picture.hpp"
+
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+namespace sph::bench {
+
+void write_png(const ParticlePicture& p, const std::filesystem::path& path, int width) {
+  const double title_band = 30;
+  const double scale = width / (p.x1 - p.x0);
+  const int height = static_cast<int>(std::ceil((p.y1 - p.y0) * scale + title_band));
+  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
+      cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height), cairo_surface_destroy);
+  std::unique_ptr<cairo_t, decltype(&cairo_destroy)> owner(cairo_create(surface.get()),
+                                                           cairo_destroy);
+  cairo_t* cr = owner.get();
+  cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);  // voids show dark
+  cairo_paint(cr);
+  const double r = std::max(0.75, p.dot_radius * scale);
+  for (std::size_t k = 0; k < p.x.size(); ++k) {
+    if (p.x[k] < p.x0 || p.x[k] > p.x1 || p.y[k] < p.y0 || p.y[k] > p.y1) continue;
+    // Blue (negative) through white to red (positive).
+    const double s = std::clamp(p.value[k] / p.value_range, -1.0, 1.0);
+    if (s >= 0)
+      cairo_set_source_rgb(cr, 1.0, 1.0 - s, 1.0 - s);
+    else
+      cairo_set_source_rgb(cr, 1.0 + s, 1.0 + s, 1.0);
+    const double px = (p.x[k] - p.x0) * scale;
+    const double py = title_band + (p.y1 - p.y[k]) * scale;
+    cairo_arc(cr, px, py, r, 0, 2 * M_PI);
+    cairo_fill(cr);
+  }
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, 16);
+  cairo_move_to(cr, 10, 21);
+  cairo_show_text(cr, p.title.c_str());
+  if (cairo_surface_write_to_png(surface.get(), path.c_str()) != CAIRO_STATUS_SUCCESS)
+    throw std::runtime_error("cannot write " + path.string());
+}
+
+}  // namespace sph::bench

@@ -1,0 +1,23 @@
+// Particle pictures written as PNG with Cairo, for the benchmarks: each particle a dot coloured
+// by a field on a diverging blue–white–red scale, symmetric about zero (vorticity, pressure).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace sph::bench {
+
+struct ParticlePicture {
+  std::string title;
+  std::vector<double> x, y, value;
+  double value_range = 1.0;               // |value| at which the colour saturates
+  double dot_radius = 0.5;                // in the units of x and y (say Δx / 2)
+  double x0 = 0, x1 = 1, y0 = 0, y1 = 1;  // the window drawn
+};
+
+// Writes the picture, width pixels wide, the height following the window's aspect ratio.
+// Throws std::runtime_error when Cairo cannot write.
+void write_png(const ParticlePicture& picture, const std::filesystem::path& path, int width = 1200);
+
+}  // namespace sph::bench

@@ -57,6 +57,20 @@ class Recorder : public Observer {
   std::string failure;
 };
 
+// Records, and asks the run to suspend (checkpoint and stop) at its n-th sample.
+class SuspendAt : public Recorder {
+ public:
+  SuspendAt(RunControl& c, std::size_t n) : control_(c), n_(n) {}
+  void on_sample(const Sample& s) override {
+    Recorder::on_sample(s);
+    if (samples.size() == n_) control_.suspend = true;
+  }
+
+ private:
+  RunControl& control_;
+  std::size_t n_;
+};
+
 TEST(Run, WritesSummaryDiagnosticsAndSnapshots) {
   const fs::path out = fresh_dir("outputs");
   nlohmann::json j = test::taylor_green_case(0.05, 0.4);
@@ -134,17 +148,8 @@ TEST(Run, SuspendedRunResumesToTheSameEnd) {
   whole.run(ra, ca);
 
   // Suspend at the third sample: a checkpoint is written, the run stops, a restart finishes it.
-  class SuspendAt : public Recorder {
-   public:
-    explicit SuspendAt(RunControl& c) : control_(c) {}
-    void on_sample(const Sample& s) override {
-      Recorder::on_sample(s);
-      if (samples.size() == 3) control_.suspend = true;
-    }
-    RunControl& control_;
-  };
   RunControl cb;
-  SuspendAt rb(cb);
+  SuspendAt rb(cb, 3);
   Simulation first = make(j, b);
   EXPECT_EQ(first.run(rb, cb), RunOutcome::kSuspended);
   ASSERT_EQ(rb.checkpoints.size(), 1u);
@@ -191,17 +196,8 @@ TEST(Run, RestartAfterACrashRewritesTheRowsPastTheCheckpointOnce) {
 
   // A run suspended at its second sample (checkpoint written), resumed and finished: then a
   // restart from that same checkpoint, as after a crash, finds rows past the checkpoint's time.
-  class SuspendAt : public Recorder {
-   public:
-    explicit SuspendAt(RunControl& c) : control_(c) {}
-    void on_sample(const Sample& s) override {
-      Recorder::on_sample(s);
-      if (samples.size() == 2) control_.suspend = true;
-    }
-    RunControl& control_;
-  };
   RunControl cb;
-  SuspendAt rb(cb);
+  SuspendAt rb(cb, 2);
   Simulation first = make(j, b);
   ASSERT_EQ(first.run(rb, cb), RunOutcome::kSuspended);
   fs::copy_file(b / "checkpoint.h5", b / "saved.h5");

@@ -2,7 +2,8 @@ cmake_minimum_required(VERSION 3.25)
 project(sph VERSION 0.1.0 LANGUAGES C CXX)
 
 # A δ⁺-SPH simulation service: solver library (solver/), wire protocol (protocol/),
-# daemon (server/), client (client/). Dependencies point one way: client -> protocol <- server -> solver.
+# daemon (server/), client (client/). Dependencies point one way: client -> protocol <- server -> solver;
+# the solver and the client share only common/ (dotted JSON paths for --set).
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -45,6 +46,7 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
+add_subdirectory(common)
 add_subdirectory(solver)
 add_subdirectory(protocol)
 add_subdirectory(server)

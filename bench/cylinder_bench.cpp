@@ -14,10 +14,11 @@
 #include <cmath>
 #include <fstream>
 
+#include "bench_case.hpp"
 #include "bench_table.hpp"
 #include "plot.hpp"
 #include "sph/case.hpp"
-#include "sph/overrides.hpp"
+#include "sph/json_paths.hpp"
 #include "sph/scene.hpp"
 #include "sph/simulation.hpp"
 
@@ -56,12 +57,6 @@ class Recorder final : public sph::Observer {
  private:
   Run& run_;
 };
-
-json read_case(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open " + path + " (run from the project root)");
-  return json::parse(in);
-}
 
 Run run(json j, double resolution, const Options& o) {
   const double d = 2.0 * j["bodies"][0]["radius"].get<double>();
@@ -102,7 +97,7 @@ int main(int argc, char** argv) {
   app.add_option("--end-time", o.end_time, "End time of each run (default: the case's)");
   CLI11_PARSE(app, argc, argv);
   try {
-    const json base = read_case("cases/cylinder_re100.json");
+    const json base = sph::bench::read_case("cases/cylinder_re100.json");
     std::vector<Run> runs;
     for (double n : o.resolutions) runs.push_back(run(base, n, o));
 

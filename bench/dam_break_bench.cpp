@@ -17,10 +17,10 @@
 #include <numeric>
 #include <sstream>
 
+#include "bench_case.hpp"
 #include "plot.hpp"
 #include "sph/case.hpp"
 #include "sph/csv_file.hpp"
-#include "sph/overrides.hpp"
 #include "sph/scene.hpp"
 #include "sph/simulation.hpp"
 
@@ -55,13 +55,7 @@ class Recorder final : public sph::Observer {
   Run& run_;
 };
 
-json read_case(const std::string& path, const std::vector<std::string>& sets) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open " + path + " (run from the project root)");
-  json j = json::parse(in);
-  for (const auto& s : sets) sph::apply_override(j, s);
-  return j;
-}
+using sph::bench::read_case;
 
 Run run(const json& j, int threads) {
   sph::RunOptions options;

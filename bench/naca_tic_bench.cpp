@@ -10,11 +10,11 @@
 #include <algorithm>
 #include <fstream>
 
+#include "bench_case.hpp"
 #include "bench_table.hpp"
 #include "particle_picture.hpp"
 #include "plot.hpp"
 #include "sph/case.hpp"
-#include "sph/overrides.hpp"
 #include "sph/scene.hpp"
 #include "sph/simulation.hpp"
 #include "sph/snapshot_writer.hpp"
@@ -91,8 +91,13 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "OpenMP threads");
   CLI11_PARSE(app, argc, argv);
 
-  nlohmann::json base = nlohmann::json::parse(std::ifstream(case_path));
-  for (const auto& s : sets) sph::apply_override(base, s);
+  nlohmann::json base;
+  try {
+    base = sph::bench::read_case(case_path, sets);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
   fs::create_directories(out);
 
   sph::bench::Table table({"tic", "particles", "steps", "wall_s", "max_void_fraction",

@@ -9,9 +9,9 @@
 #include <algorithm>
 #include <fstream>
 
+#include "bench_case.hpp"
 #include "bench_table.hpp"
 #include "sph/case.hpp"
-#include "sph/overrides.hpp"
 #include "sph/scene.hpp"
 #include "sph/simulation.hpp"
 
@@ -51,7 +51,13 @@ int main(int argc, char** argv) {
   app.add_flag("--quick", quick, "Only L/dx = 25 and 50 (a smoke run)");
   CLI11_PARSE(app, argc, argv);
 
-  nlohmann::json base = nlohmann::json::parse(std::ifstream(case_path));
+  nlohmann::json base;
+  try {
+    base = sph::bench::read_case(case_path);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
   base["end_time"] = end_time;
   base["output"] = {{"every", end_time / 10}, {"snapshot_every", end_time}};
 

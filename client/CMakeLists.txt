@@ -12,7 +12,6 @@ add_library(sph_client
   src/download.cpp
   src/endpoint.cpp
   src/errors.cpp
-  src/json_paths.cpp
   src/server_target.cpp
   src/sha256.cpp
   src/subscription.cpp
@@ -21,7 +20,7 @@ add_library(sph_client
 add_library(sph::client ALIAS sph_client)
 target_include_directories(sph_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sph_client
-  PUBLIC sph_protocol nlohmann_json::nlohmann_json
+  PUBLIC sph_protocol sph_json_paths nlohmann_json::nlohmann_json
   PRIVATE sph_warnings OpenSSL::Crypto)
 
 add_library(sph_client_tools

@@ -21,7 +21,6 @@ add_library(sph_solver
   src/momentum.cpp
   src/neighbour_search.cpp
   src/open_boundary.cpp
-  src/overrides.cpp
   src/packing.cpp
   src/particles.cpp
   src/probes.cpp
@@ -37,7 +36,7 @@ target_include_directories(sph_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_include_directories(sph_solver SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(sph_solver PRIVATE ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})
 target_link_libraries(sph_solver
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX fmt::fmt
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX fmt::fmt sph_json_paths
   PRIVATE sph_warnings spdlog::spdlog ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})
 
 add_executable(sph-run apps/sph_run.cpp apps/progress_printer.cpp)

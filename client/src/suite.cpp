@@ -4,8 +4,8 @@
 #include <fstream>
 #include <set>
 
-#include "sph/client/json_paths.hpp"
 #include "sph/client/text_plot.hpp"
+#include "sph/json_paths.hpp"
 
 namespace sph::client {
 namespace {

@@ -12,7 +12,7 @@
 #include "progress_printer.hpp"
 #include "sph/case.hpp"
 #include "sph/case_error.hpp"
-#include "sph/overrides.hpp"
+#include "sph/json_paths.hpp"
 #include "sph/scene.hpp"
 #include "sph/simulation.hpp"
 

@@ -7,7 +7,7 @@ sph_add_test(client_unit_tests LABELS unit
 target_compile_definitions(client_unit_tests PRIVATE SPHD_PATH="$<TARGET_FILE:sphd>"
                                                      SPHCTL_PATH="$<TARGET_FILE:sphctl>")
 
-# Where the client must agree with the solver (--set, the shipped suites' cases): the one test
+# Where the client must agree with the solver (the shipped suites' cases): the one test
 # that links the solver.
 sph_add_test(client_solver_agreement_tests LABELS unit
   SOURCES solver_agreement_test.cpp

@@ -9,13 +9,13 @@
 #include "processes.hpp"
 #include "sph/client/endpoint.hpp"
 #include "sph/client/errors.hpp"
-#include "sph/client/json_paths.hpp"
 #include "sph/client/live_view.hpp"
 #include "sph/client/report.hpp"
 #include "sph/client/server_target.hpp"
 #include "sph/client/sha256.hpp"
 #include "sph/client/suite.hpp"
 #include "sph/client/text_plot.hpp"
+#include "sph/json_paths.hpp"
 
 namespace sph::client {
 namespace {

@@ -7,7 +7,7 @@
 
 #include "sph/case.hpp"
 #include "sph/case_error.hpp"
-#include "sph/overrides.hpp"
+#include "sph/json_paths.hpp"
 #include "sph/scene.hpp"
 #include "test_cases.hpp"
 

@@ -7,8 +7,6 @@
 //   - the outlet lets the sound of an abrupt start leave the channel (non-reflecting).
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +16,7 @@
 #include "sph/case.hpp"
 #include "sph/scene.hpp"
 #include "sph/simulation.hpp"
+#include "test_cases.hpp"
 
 namespace sph {
 namespace {
@@ -143,9 +142,7 @@ TEST(Forces, CylinderAtRe20HasDragOfTheRightOrderAndNoLift) {
   // stagnation at the front, suction at the rear, the same on both halves.
   json j = test::channel_case(0.1, 8.0, 20.0, -4.0, 10.0, 8.0);
   j["damping"] = {{"width", 3.0}};
-  const std::filesystem::path out =
-      std::filesystem::temp_directory_path() / ("sph_cylinder_re20_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(out);
+  const std::filesystem::path out = test::fresh_dir("cylinder_re20");
   RunOptions options;
   options.out_dir = out;
   Simulation sim = assemble(make_scene(Case::from_json(j)), options);

@@ -18,13 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("sph_run_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
-
 Simulation make(const nlohmann::json& j, const fs::path& out = {}) {
   RunOptions o;
   o.out_dir = out;
@@ -73,7 +66,7 @@ class SuspendAt : public Recorder {
 };
 
 TEST(Run, WritesSummaryDiagnosticsAndSnapshots) {
-  const fs::path out = fresh_dir("outputs");
+  const fs::path out = test::fresh_dir("outputs");
   nlohmann::json j = test::taylor_green_case(0.05, 0.4);
   j["output"] = {{"every", 0.1}, {"snapshot_every", 0.2}};
   Simulation sim = make(j, out);
@@ -121,7 +114,7 @@ TEST(Run, WritesSummaryDiagnosticsAndSnapshots) {
 }
 
 TEST(Run, RestartFromACheckpointContinuesBitIdentically) {
-  const fs::path out = fresh_dir("restart");
+  const fs::path out = test::fresh_dir("restart");
   fs::create_directories(out);
   const nlohmann::json j = test::taylor_green_case(0.05, 1.0);
   Simulation uninterrupted = make(j);
@@ -143,7 +136,7 @@ TEST(Run, RestartFromACheckpointContinuesBitIdentically) {
 TEST(Run, RestartOfAnOpenChannelWithABodyContinuesBitIdentically) {
   // Particles come in and go out, the outlet pressure follows the buffer's velocity, the body's
   // ghosts follow the fluid: the checkpoint must hold all they decide on.
-  const fs::path out = fresh_dir("restart_channel");
+  const fs::path out = test::fresh_dir("restart_channel");
   fs::create_directories(out);
   nlohmann::json j = test::channel_case(0.1, 2.0, 100.0, -2.0, 3.0, 3.0);
   j["inflow"]["ramp_time"] = 0.2;
@@ -165,7 +158,7 @@ TEST(Run, RestartOfAnOpenChannelWithABodyContinuesBitIdentically) {
 }
 
 TEST(Run, SuspendedRunResumesToTheSameEnd) {
-  const fs::path a = fresh_dir("whole"), b = fresh_dir("suspended");
+  const fs::path a = test::fresh_dir("whole"), b = test::fresh_dir("suspended");
   const nlohmann::json j = test::taylor_green_case(0.05, 0.5);
   Simulation whole = make(j, a);
   Recorder ra;
@@ -212,7 +205,7 @@ std::vector<double> csv_times(const fs::path& file) {
 }
 
 TEST(Run, RestartAfterACrashRewritesTheRowsPastTheCheckpointOnce) {
-  const fs::path a = fresh_dir("crash_whole"), b = fresh_dir("crash");
+  const fs::path a = test::fresh_dir("crash_whole"), b = test::fresh_dir("crash");
   const nlohmann::json j = test::taylor_green_case(0.05, 0.5);
   Simulation whole = make(j, a);
   Recorder ra;

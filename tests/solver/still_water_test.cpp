@@ -9,7 +9,7 @@
 #include <fstream>
 
 #include "sph/case.hpp"
-#include "sph/overrides.hpp"
+#include "sph/json_paths.hpp"
 #include "sph/scene.hpp"
 #include "sph/simulation.hpp"
 

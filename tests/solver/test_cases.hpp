@@ -1,9 +1,21 @@
 // Small cases for the solver's tests, built in code so each test states what it runs.
 #pragma once
 
+#include <unistd.h>
+
+#include <filesystem>
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace sph::test {
+
+// An empty folder $TMPDIR/sph_test_NAME_PID for a test's outputs; the test removes it.
+inline std::filesystem::path fresh_dir(const std::string& name) {
+  const std::filesystem::path d = std::filesystem::temp_directory_path() /
+                                  ("sph_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(d);
+  return d;
+}
 
 // The Taylor–Green vortex of ../shared/reference/taylor_green.md on [0, 1]^2.
 inline nlohmann::json taylor_green_case(double dx, double end_time, double nu = 0.01) {

@@ -7,8 +7,8 @@
 
 #include "commands/commands.hpp"
 #include "commands/exit_codes.hpp"
-#include "sph/client/json_paths.hpp"
 #include "sph/client/text_plot.hpp"
+#include "sph/json_paths.hpp"
 #include "sph/protocol/methods.hpp"
 
 namespace sph::ctl {
@@ -29,7 +29,7 @@ nlohmann::json read_case(const std::string& file, const std::vector<std::string>
   if (!c.is_object()) throw CliError(kExitUsage, file + ": a case is a JSON object");
   for (const auto& s : sets) {
     try {
-      client::apply_override(c, s);
+      sph::apply_override(c, s);
     } catch (const std::invalid_argument& e) {
       throw CliError(kExitUsage, e.what());
     }

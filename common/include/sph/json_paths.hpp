@@ -1,14 +1,13 @@
-// Dotted paths into JSON documents ("errors.decay", "domain.max.0"): `--set KEY=VALUE` on a case
-// before it is submitted, and the values a validation suite expects in a job's summary. The
-// --set rules are those of sph-run's (solver/include/sph/overrides.hpp), which the client may
-// not link; tests/client checks that both agree.
+// Dotted paths into JSON documents ("errors.decay", "domain.max.0"): `--set KEY=VALUE` on a case,
+// in sph-run and in sphctl alike, and the values a validation suite expects in a job's summary.
+// One small library that the solver and the client both link, so the two --set cannot drift.
 #pragma once
 
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string_view>
 
-namespace sph::client {
+namespace sph {
 
 // Sets `path` to `value`; missing objects along the path are created, array elements are named
 // by decimal index and must exist. Throws std::invalid_argument naming the path.
@@ -21,4 +20,4 @@ void apply_override(nlohmann::json& doc, std::string_view assignment);
 // The value at `path`, or nullptr when there is none.
 const nlohmann::json* find_path(const nlohmann::json& doc, std::string_view path);
 
-}  // namespace sph::client
+}  // namespace sph

@@ -1,11 +1,11 @@
-#include "sph/client/json_paths.hpp"
+#include "sph/json_paths.hpp"
 
 #include <charconv>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-namespace sph::client {
+namespace sph {
 namespace {
 
 std::vector<std::string> split_path(std::string_view path) {
@@ -86,4 +86,4 @@ const nlohmann::json* find_path(const nlohmann::json& doc, std::string_view path
   return node;
 }
 
-}  // namespace sph::client
+}  // namespace sph

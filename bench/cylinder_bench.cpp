@@ -4,15 +4,14 @@
 // errors against the mean of the references (../shared/reference/cylinder.md: C_D 1.356, C_L
 // amplitude 0.297, St 0.167, the means of Braza, Liu, Calhoun, Russell & Wang). Not a test: it
 // prints a table, writes DIR/cylinder_re100.csv and a plot of C_D and C_L against time with the
-// references' band (DIR/cylinder_re100.png). About 45 min on two idle cores at the default
-// resolutions (estimated from single runs of the case at D/dx = 12.5 and 16).
+// references' band (DIR/cylinder_re100.png). About 40 min on two idle cores at the default
+// resolutions (measured: 6, 12 and about 24 min at D/dx = 10, 12.5 and 16; the README's table).
 // Run from the project root: bench-cylinder [--out DIR] [--threads N] [--resolutions a b c]
 //   [--end-time T].
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
 #include <cmath>
-#include <fstream>
 
 #include "bench_case.hpp"
 #include "bench_table.hpp"

@@ -8,7 +8,6 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
-#include <fstream>
 
 #include "bench_case.hpp"
 #include "bench_table.hpp"

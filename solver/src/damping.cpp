@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sph/pair_view.hpp"
 #include "sph/ramp.hpp"
 
 namespace sph {
@@ -27,22 +28,14 @@ void Damping::after_rates(StageContext& ctx) {
   StageFields& f = ctx.fields;
   const bool separate = f.separate_viscous_velocity;
   const double* __restrict x = p.r[0].data();
-  const double* __restrict y = p.r[1].data();
   const double* __restrict u = separate ? f.u_viscous[0].data() : p.u[0].data();
   const double* __restrict v = separate ? f.u_viscous[1].data() : p.u[1].data();
   const double* __restrict rho = p.rho.data();
   const double* __restrict vol = f.vol.data();
   const Kind* __restrict kind = p.kind.data();
-  const std::uint32_t* __restrict off = ctx.neighbours.offsets().data();
-  const std::uint32_t* __restrict idx = ctx.neighbours.indices().data();
-  const Periodicity per = ctx.neighbours.periodicity();
-  const WendlandC2& kernel = ctx.physics.kernel;
-  const double s2 = kernel.support2;
-  const double inv_h = kernel.inv_h;
-  const double fn = kernel.f_norm;
   // K ρ0 / 2: the pair's extra μ is ρ0 (ν_e,i + ν_e,j)/2.
   const double k = 0.5 * Physics::kViscousK * ctx.physics.rho0;
-  const double reach = x_start_ - kernel.support;
+  const double reach = x_start_ - ctx.physics.kernel.support;
   // ν(x) - ν of every particle (ghosts included), once per stage.
   const std::size_t n = p.size();
   nu_extra_.resize(n);
@@ -52,31 +45,28 @@ void Damping::after_rates(StageContext& ctx) {
   double* __restrict ax = f.du[0].data();
   double* __restrict ay = f.du[1].data();
   const std::size_t rows = ctx.rows;
+  with_pair_view(p, ctx.neighbours, ctx.physics, [&](const auto& pairs) {
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < rows; ++i) {
-    if (kind[i] != Kind::kFluid || x[i] < reach) continue;
-    const double xi = x[i], yi = y[i], ui = u[i], vi = v[i];
-    const double nui = nue[i];
-    double avx = 0, avy = 0;
-    for (std::uint32_t q = off[i]; q < off[i + 1]; ++q) {
-      const std::uint32_t j = idx[q];
-      const double dx = per.delta(0, x[j] - xi);  // r_ji
-      const double dy = per.delta(1, y[j] - yi);
-      const double r2 = dx * dx + dy * dy;
-      if (r2 >= s2) continue;
-      const double nu_pair = nui + nue[j];
-      if (nu_pair <= 0.0) continue;
-      const double t = 1.0 - 0.5 * std::sqrt(r2) * inv_h;
-      const double fv = fn * t * t * t * vol[j];
-      const double wx = -fv * dx;  // ∇_i W_ij V_j
-      const double wy = -fv * dy;
-      const double pij = nu_pair * ((u[j] - ui) * dx + (v[j] - vi) * dy) / r2;
-      avx += pij * wx;
-      avy += pij * wy;
+    for (std::size_t i = 0; i < rows; ++i) {
+      if (kind[i] != Kind::kFluid || x[i] < reach) continue;
+      const double ui = u[i], vi = v[i];
+      const double nui = nue[i];
+      double avx = 0, avy = 0;
+      pairs.for_each(i, [&](const Pair& q) {
+        const std::uint32_t j = q.j;
+        const double nu_pair = nui + nue[j];
+        if (nu_pair <= 0.0) return;
+        const double fv = q.f * vol[j];
+        const double wx = -fv * q.dx;  // ∇_i W_ij V_j
+        const double wy = -fv * q.dy;
+        const double pij = nu_pair * viscous_pair(u[j] - ui, v[j] - vi, q.dx, q.dy, q.r2);
+        avx += pij * wx;
+        avy += pij * wy;
+      });
+      ax[i] += k * avx / rho[i];
+      ay[i] += k * avy / rho[i];
     }
-    ax[i] += k * avx / rho[i];
-    ay[i] += k * avy / rho[i];
-  }
+  });
 }
 
 double Damping::max_time_step(const StageContext&) const {

@@ -4,22 +4,18 @@
 #include <cmath>
 
 #include "sph/observer.hpp"
+#include "sph/pair_view.hpp"
 
 namespace sph {
 
 Diagnostics compute_diagnostics(const Particles& particles, const NeighbourSearch& neighbours,
                                 const Physics& physics, std::size_t rows) {
   static_assert(kDim == 2, "the pass is written out for 2D");
-  const double* __restrict x = particles.r[0].data();
-  const double* __restrict y = particles.r[1].data();
   const double* __restrict u = particles.u[0].data();
   const double* __restrict v = particles.u[1].data();
   const double* __restrict rho = particles.rho.data();
   const double* __restrict m = particles.m.data();
   const Kind* __restrict kind = particles.kind.data();
-  const std::uint32_t* __restrict off = neighbours.offsets().data();
-  const std::uint32_t* __restrict idx = neighbours.indices().data();
-  const Periodicity per = neighbours.periodicity();
   const WendlandC2& kernel = physics.kernel;
 
   double ke = 0, mass = 0, px = 0, py = 0, vmax = 0, dmax = 0, disorder = 0;
@@ -37,38 +33,35 @@ Diagnostics compute_diagnostics(const Particles& particles, const NeighbourSearc
     }
   }
   const std::size_t sparse_below = lattice / 2;
+  with_pair_view(particles, neighbours, physics, [&](const auto& pairs) {
 #pragma omp parallel for schedule(static) reduction(+ : ke, mass, px, py, disorder, fluid, \
                                                         clustered, sparse) \
     reduction(max : vmax, dmax) reduction(min : closest2)
-  for (std::size_t i = 0; i < rows; ++i) {
-    if (kind[i] != Kind::kFluid) continue;
-    ++fluid;
-    const double speed2 = u[i] * u[i] + v[i] * v[i];
-    ke += 0.5 * m[i] * speed2;
-    mass += m[i];
-    px += m[i] * u[i];
-    py += m[i] * v[i];
-    vmax = std::max(vmax, std::sqrt(speed2));
-    dmax = std::max(dmax, std::abs(rho[i] / physics.rho0 - 1.0));
-    double sx = 0, sy = 0, nearest2 = kernel.support2;
-    std::size_t count = 0;
-    for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
-      const std::uint32_t j = idx[k];
-      const double dx = per.delta(0, x[j] - x[i]);
-      const double dy = per.delta(1, y[j] - y[i]);
-      const double r2 = dx * dx + dy * dy;
-      if (r2 >= kernel.support2) continue;
-      if (j != i) ++count;
-      if (kind[j] == Kind::kFluid) nearest2 = std::min(nearest2, r2);
-      const double f = kernel.f(std::sqrt(r2)) * m[j] / rho[j];
-      sx -= f * dx;
-      sy -= f * dy;
+    for (std::size_t i = 0; i < rows; ++i) {
+      if (kind[i] != Kind::kFluid) continue;
+      ++fluid;
+      const double speed2 = u[i] * u[i] + v[i] * v[i];
+      ke += 0.5 * m[i] * speed2;
+      mass += m[i];
+      px += m[i] * u[i];
+      py += m[i] * v[i];
+      vmax = std::max(vmax, std::sqrt(speed2));
+      dmax = std::max(dmax, std::abs(rho[i] / physics.rho0 - 1.0));
+      double sx = 0, sy = 0, nearest2 = kernel.support2;
+      std::size_t count = 0;
+      pairs.for_each(i, [&](const Pair& q) {
+        if (q.j != i) ++count;
+        if (kind[q.j] == Kind::kFluid) nearest2 = std::min(nearest2, q.r2);
+        const double f = q.f * m[q.j] / rho[q.j];
+        sx -= f * q.dx;
+        sy -= f * q.dy;
+      });
+      disorder += std::sqrt(sx * sx + sy * sy) * pairs.kernel(i).h;
+      closest2 = std::min(closest2, nearest2);
+      if (nearest2 < half_dx2) ++clustered;
+      if (count < sparse_below) ++sparse;
     }
-    disorder += std::sqrt(sx * sx + sy * sy) * kernel.h;
-    closest2 = std::min(closest2, nearest2);
-    if (nearest2 < half_dx2) ++clustered;
-    if (count < sparse_below) ++sparse;
-  }
+  });
   Diagnostics d;
   d.particles = fluid;
   d.kinetic_energy = ke;

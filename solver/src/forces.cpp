@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "sph/mls.hpp"
+#include "sph/pair_view.hpp"
 #include "sph/probes.hpp"
 
 namespace sph {
@@ -28,8 +29,6 @@ std::vector<double> vorticity(const Particles& particles, const NeighbourSearch&
   if (neighbours.rows() < rows) return w;
   const bool renormalised = fields.lxx.size() >= rows;
   const bool separate = fields.separate_viscous_velocity && fields.u_viscous[0].size() == n;
-  const double* __restrict x = particles.r[0].data();
-  const double* __restrict y = particles.r[1].data();
   const double* __restrict u = particles.u[0].data();
   const double* __restrict v = particles.u[1].data();
   const double* __restrict uv = separate ? fields.u_viscous[0].data() : u;
@@ -37,62 +36,47 @@ std::vector<double> vorticity(const Particles& particles, const NeighbourSearch&
   const double* __restrict rho = particles.rho.data();
   const double* __restrict m = particles.m.data();
   const Kind* __restrict kind = particles.kind.data();
-  const std::uint32_t* __restrict off = neighbours.offsets().data();
-  const std::uint32_t* __restrict idx = neighbours.indices().data();
-  const Periodicity per = neighbours.periodicity();
-  const double s2 = physics.kernel.support2;
-  const double inv_h = physics.kernel.inv_h;
-  const double fn = physics.kernel.f_norm;
+  with_pair_view(particles, neighbours, physics, [&](const auto& pairs) {
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < rows; ++i) {
-    if (kind[i] != Kind::kFluid) continue;
-    const double xi = x[i], yi = y[i], ui = u[i], vi = v[i];
-    double dudx = 0, dudy = 0, dvdx = 0, dvdy = 0;
-    for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
-      const std::uint32_t j = idx[k];
-      const double dx = per.delta(0, x[j] - xi), dy = per.delta(1, y[j] - yi);
-      const double r2 = dx * dx + dy * dy;
-      if (r2 >= s2) continue;
-      const double t = 1.0 - 0.5 * std::sqrt(r2) * inv_h;
-      const double f = fn * t * t * t * m[j] / rho[j];
-      const double wx = -f * dx, wy = -f * dy;  // ∇_i W_ij V_j
-      const bool ghost = kind[j] == Kind::kGhost;
-      const double du = (ghost ? uv[j] : u[j]) - ui, dv = (ghost ? vv[j] : v[j]) - vi;
-      dudx += du * wx;
-      dudy += du * wy;
-      dvdx += dv * wx;
-      dvdy += dv * wy;
+    for (std::size_t i = 0; i < rows; ++i) {
+      if (kind[i] != Kind::kFluid) continue;
+      const double ui = u[i], vi = v[i];
+      double dudx = 0, dudy = 0, dvdx = 0, dvdy = 0;
+      pairs.for_each(i, [&](const Pair& q) {
+        const std::uint32_t j = q.j;
+        const double f = q.f * m[j] / rho[j];
+        const double wx = -f * q.dx, wy = -f * q.dy;  // ∇_i W_ij V_j
+        const bool ghost = kind[j] == Kind::kGhost;
+        const double du = (ghost ? uv[j] : u[j]) - ui, dv = (ghost ? vv[j] : v[j]) - vi;
+        dudx += du * wx;
+        dudy += du * wy;
+        dvdx += dv * wx;
+        dvdy += dv * wy;
+      });
+      if (renormalised) {
+        // ∇u L_i: the gradient of each component through the renormalisation matrix.
+        const double lxx = fields.lxx[i], lxy = fields.lxy[i], lyy = fields.lyy[i];
+        const double dv_dx = lxx * dvdx + lxy * dvdy, du_dy = lxy * dudx + lyy * dudy;
+        w[i] = dv_dx - du_dy;
+      } else {
+        w[i] = dvdx - dudy;
+      }
     }
-    if (renormalised) {
-      // ∇u L_i: the gradient of each component through the renormalisation matrix.
-      const double lxx = fields.lxx[i], lxy = fields.lxy[i], lyy = fields.lyy[i];
-      const double dv_dx = lxx * dvdx + lxy * dvdy, du_dy = lxy * dudx + lyy * dudy;
-      w[i] = dv_dx - du_dy;
-    } else {
-      w[i] = dvdx - dudy;
-    }
-  }
+  });
   return w;
 }
 
 std::optional<Vec> interpolate_velocity(const Particles& particles,
                                         const NeighbourSearch& neighbours, const Physics& physics,
                                         const Vec& x) {
-  const Periodicity per = neighbours.periodicity();
-  const WendlandC2& kernel = physics.kernel;
   MlsMoments mom;
   MlsField fu, fv;
-  neighbours.for_each_candidate(x, [&](std::uint32_t j) {
-    if (particles.kind[j] != Kind::kFluid) return;
-    const double dx = per.delta(0, particles.r[0][j] - x[0]);
-    const double dy = per.delta(1, particles.r[1][j] - x[1]);
-    const double d2 = dx * dx + dy * dy;
-    if (d2 >= kernel.support2) return;
-    const double w = kernel.w(std::sqrt(d2)) * particles.m[j] / particles.rho[j];
-    const double xs = dx * kernel.inv_h, ys = dy * kernel.inv_h;
-    mom.add(w, xs, ys);
-    fu.add(w, xs, ys, particles.u[0][j]);
-    fv.add(w, xs, ys, particles.u[1][j]);
+  const auto fluid = [&](std::uint32_t j) { return particles.kind[j] == Kind::kFluid; };
+  for_each_point_pair(particles, neighbours, physics.kernel, x, fluid, [&](const PointPair& q) {
+    const double w = q.w * particles.m[q.j] / particles.rho[q.j];
+    mom.add(w, q.xs, q.ys);
+    fu.add(w, q.xs, q.ys, particles.u[0][q.j]);
+    fv.add(w, q.xs, q.ys, particles.u[1][q.j]);
   });
   if (mom.a00 <= kDryShepard) return std::nullopt;
   const MlsSystem sys(mom);
@@ -140,51 +124,41 @@ BodyForce Forces::stage_force(const StageContext& ctx, std::size_t b) const {
   const double* __restrict pr = f.p.data();
   const double* __restrict vol = f.vol.data();
   const Kind* __restrict kind = p.kind.data();
-  const std::uint32_t* __restrict off = ctx.neighbours.offsets().data();
-  const std::uint32_t* __restrict idx = ctx.neighbours.indices().data();
-  const Periodicity per = ctx.neighbours.periodicity();
-  const WendlandC2& kernel = ctx.physics.kernel;
-  const double s2 = kernel.support2;
-  const double inv_h = kernel.inv_h;
-  const double fn = kernel.f_norm;
   const double kmu = Physics::kViscousK * ctx.physics.mu;
   // The fluid particles that can have ghosts of b in their list lie in its box, widened by the
   // list's radius.
   Box box = bodies_.geometry(b).bounds();
   box.min.array() -= ctx.neighbours.radius();
   box.max.array() += ctx.neighbours.radius();
+  const auto ghost_of_b = [g0, g1](std::uint32_t j) { return j >= g0 && j < g1; };
   double fpx = 0, fpy = 0, fvx = 0, fvy = 0;
+  with_pair_view(p, ctx.neighbours, ctx.physics, [&](const auto& pairs) {
 #pragma omp parallel for schedule(static) reduction(+ : fpx, fpy, fvx, fvy)
-  for (std::size_t i = 0; i < rows; ++i) {
-    if (kind[i] != Kind::kFluid || x[i] < box.min[0] || x[i] > box.max[0] || y[i] < box.min[1] ||
-        y[i] > box.max[1]) {
-      continue;
+    for (std::size_t i = 0; i < rows; ++i) {
+      if (kind[i] != Kind::kFluid || x[i] < box.min[0] || x[i] > box.max[0] || y[i] < box.min[1] ||
+          y[i] > box.max[1]) {
+        continue;
+      }
+      const double ui = u[i], vi = v[i], pi = pr[i], vi_vol = vol[i];
+      double sx = 0, sy = 0, tx = 0, ty = 0;
+      pairs.for_each_if(i, ghost_of_b, [&](const Pair& q) {
+        const std::uint32_t j = q.j;
+        const double fv = q.f * vol[j];
+        const double wx = -fv * q.dx;  // ∇_i W_ij V_j
+        const double wy = -fv * q.dy;
+        const double fp = pi + pr[j];
+        sx += fp * wx;
+        sy += fp * wy;
+        const double pij = viscous_pair(u[j] - ui, v[j] - vi, q.dx, q.dy, q.r2);
+        tx += pij * wx;
+        ty += pij * wy;
+      });
+      fpx += vi_vol * sx;
+      fpy += vi_vol * sy;
+      fvx -= vi_vol * kmu * tx;
+      fvy -= vi_vol * kmu * ty;
     }
-    const double xi = x[i], yi = y[i], ui = u[i], vi = v[i], pi = pr[i], vi_vol = vol[i];
-    double sx = 0, sy = 0, tx = 0, ty = 0;
-    for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
-      const std::uint32_t j = idx[k];
-      if (j < g0 || j >= g1) continue;
-      const double dx = per.delta(0, x[j] - xi);  // r_ji
-      const double dy = per.delta(1, y[j] - yi);
-      const double r2 = dx * dx + dy * dy;
-      if (r2 >= s2) continue;
-      const double t = 1.0 - 0.5 * std::sqrt(r2) * inv_h;
-      const double fv = fn * t * t * t * vol[j];
-      const double wx = -fv * dx;  // ∇_i W_ij V_j
-      const double wy = -fv * dy;
-      const double fp = pi + pr[j];
-      sx += fp * wx;
-      sy += fp * wy;
-      const double pij = ((u[j] - ui) * dx + (v[j] - vi) * dy) / r2;
-      tx += pij * wx;
-      ty += pij * wy;
-    }
-    fpx += vi_vol * sx;
-    fpy += vi_vol * sy;
-    fvx -= vi_vol * kmu * tx;
-    fvy -= vi_vol * kmu * ty;
-  }
+  });
   out.pressure = Vec(fpx, fpy);
   out.viscous = Vec(fvx, fvy);
   return out;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "sph/pair_view.hpp"
+
 namespace sph {
 namespace {
 
@@ -23,83 +25,70 @@ std::size_t detect_free_surface(Particles& particles, const NeighbourSearch& nei
                                 std::vector<std::uint8_t>& surface,
                                 const FreeSurfaceParams& params) {
   static_assert(kDim == 2, "the pass is written out for 2D");
-  const double* __restrict x = particles.r[0].data();
-  const double* __restrict y = particles.r[1].data();
   const Kind* __restrict kind = particles.kind.data();
   std::uint8_t* __restrict flags = particles.flags.data();
-  const std::uint32_t* __restrict off = neighbours.offsets().data();
-  const std::uint32_t* __restrict idx = neighbours.indices().data();
-  const Periodicity per = neighbours.periodicity();
-  const double h = physics.kernel.h;
-  const double s2 = physics.kernel.support2;
-  // |ν| below this is no direction (a lone particle or a symmetric filament): h |ν| ~ 1 at a
-  // flat surface, 0 inside.
-  const double tiny = 1e-6 / h;
   surface.assign(particles.size(), 0);
   std::uint8_t* __restrict surf = surface.data();
   double* __restrict nxo = fields.normal[0].data();
   double* __restrict nyo = fields.normal[1].data();
+  const auto fluid = [kind](std::uint32_t j) { return kind[j] == Kind::kFluid; };
 
   std::size_t count = 0;
+  with_pair_view(particles, neighbours, physics, [&](const auto& pairs) {
 #pragma omp parallel for schedule(static) reduction(+ : count)
-  for (std::size_t i = 0; i < rows; ++i) {
-    if (kind[i] != Kind::kFluid) continue;
-    const double lambda = fields.lambda[i];
-    // ν_i = -L_i Σ_j ∇_i W_ij V_j (Marrone et al. 2010); L_i is the identity where B_i is
-    // singular (continuity.hpp), which leaves the direction of the plain sum.
-    const double sx = fields.grad_sum[0][i], sy = fields.grad_sum[1][i];
-    const double vx = -(fields.lxx[i] * sx + fields.lxy[i] * sy);
-    const double vy = -(fields.lxy[i] * sx + fields.lyy[i] * sy);
-    const double len = std::sqrt(vx * vx + vy * vy);
-    const double nx = len > tiny ? vx / len : 0.0;
-    const double ny = len > tiny ? vy / len : 0.0;
-    nxo[i] = nx;
-    nyo[i] = ny;
-    bool on_surface = lambda <= params.lambda_surface;
-    if (!on_surface && lambda <= params.lambda_interior) {
-      on_surface = true;  // unless some fluid neighbour covers the scan region
-      if (len > tiny) {
-        const double xi = x[i], yi = y[i];
-        for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
-          const std::uint32_t j = idx[k];
-          if (kind[j] != Kind::kFluid) continue;
-          const double dx = per.delta(0, x[j] - xi);
-          const double dy = per.delta(1, y[j] - yi);
-          if (dx * dx + dy * dy >= s2) continue;
-          if (covers(dx, dy, nx, ny, h)) {
-            on_surface = false;
-            break;
-          }
+    for (std::size_t i = 0; i < rows; ++i) {
+      if (kind[i] != Kind::kFluid) continue;
+      const double h = pairs.kernel(i).h;
+      // |ν| below this is no direction (a lone particle or a symmetric filament): h |ν| ~ 1 at
+      // a flat surface, 0 inside.
+      const double tiny = 1e-6 / h;
+      const double lambda = fields.lambda[i];
+      // ν_i = -L_i Σ_j ∇_i W_ij V_j (Marrone et al. 2010); L_i is the identity where B_i is
+      // singular (continuity.hpp), which leaves the direction of the plain sum.
+      const double sx = fields.grad_sum[0][i], sy = fields.grad_sum[1][i];
+      const double vx = -(fields.lxx[i] * sx + fields.lxy[i] * sy);
+      const double vy = -(fields.lxy[i] * sx + fields.lyy[i] * sy);
+      const double len = std::sqrt(vx * vx + vy * vy);
+      const double nx = len > tiny ? vx / len : 0.0;
+      const double ny = len > tiny ? vy / len : 0.0;
+      nxo[i] = nx;
+      nyo[i] = ny;
+      bool on_surface = lambda <= params.lambda_surface;
+      if (!on_surface && lambda <= params.lambda_interior) {
+        on_surface = true;  // unless some fluid neighbour covers the scan region
+        if (len > tiny) {
+          pairs.for_each_if(i, fluid, [&](const Pair& q) {
+            if (covers(q.dx, q.dy, nx, ny, h)) on_surface = false;
+            return on_surface;
+          });
         }
       }
+      surf[i] = on_surface ? 1 : 0;
+      count += on_surface ? 1 : 0;
     }
-    surf[i] = on_surface ? 1 : 0;
-    count += on_surface ? 1 : 0;
-  }
 
-  // S_F: the surface particles and their neighbours.
+    // S_F: the surface particles and their neighbours.
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < rows; ++i) {
-    if (kind[i] != Kind::kFluid) continue;
-    bool region = surf[i] != 0;
-    if (!region) {
-      const double xi = x[i], yi = y[i];
-      for (std::uint32_t k = off[i]; k < off[i + 1] && !region; ++k) {
-        const std::uint32_t j = idx[k];
-        if (!surf[j]) continue;
-        const double dx = per.delta(0, x[j] - xi);
-        const double dy = per.delta(1, y[j] - yi);
-        region = dx * dx + dy * dy < s2;
+    for (std::size_t i = 0; i < rows; ++i) {
+      if (kind[i] != Kind::kFluid) continue;
+      bool region = surf[i] != 0;
+      if (!region) {
+        pairs.for_each_if(
+            i, [surf](std::uint32_t j) { return surf[j] != 0; },
+            [&](const Pair&) {
+              region = true;
+              return false;
+            });
+      }
+      const std::uint8_t bits =
+          (surf[i] ? flag::kFreeSurface : 0) | (region ? flag::kSurfaceRegion : 0);
+      flags[i] = static_cast<std::uint8_t>((flags[i] & ~kBothFlags) | bits);
+      if (!region) {
+        nxo[i] = 0.0;
+        nyo[i] = 0.0;
       }
     }
-    const std::uint8_t bits =
-        (surf[i] ? flag::kFreeSurface : 0) | (region ? flag::kSurfaceRegion : 0);
-    flags[i] = static_cast<std::uint8_t>((flags[i] & ~kBothFlags) | bits);
-    if (!region) {
-      nxo[i] = 0.0;
-      nyo[i] = 0.0;
-    }
-  }
+  });
   return count;
 }
 

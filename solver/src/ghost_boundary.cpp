@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "sph/mls.hpp"
+#include "sph/pair_view.hpp"
 #include "sph/walls.hpp"
 
 namespace sph {
@@ -180,7 +181,6 @@ void GhostBoundary::update_ghosts(StageContext& ctx) {
   const std::uint32_t* __restrict list = list_.data();
   const std::uint32_t* __restrict off = offsets_.data();
   const WendlandC2& kernel = ph.kernel;
-  const double s2 = kernel.support2;
   const double inv_h = kernel.inv_h;
   const double rho0 = ph.rho0;
   const double inv_c2 = 1.0 / (ph.c0 * ph.c0);
@@ -199,20 +199,19 @@ void GhostBoundary::update_ghosts(StageContext& ctx) {
     // The MLS fit of δρ = ρ - ρ0, u and v at r_I (mls.hpp).
     MlsMoments mom;
     MlsField fr, fu, fv, fw;
-    for (std::uint32_t q = off[a]; q < off[a + 1]; ++q) {
-      const std::uint32_t j = list[q];
-      const double dx = per.delta(0, x[j] - xi);
-      const double dy = per.delta(1, y[j] - yi);
-      const double d2 = dx * dx + dy * dy;
-      if (d2 >= s2) continue;
-      const double w = kernel.w(std::sqrt(d2)) * vol[j];
-      const double xs = dx * inv_h, ys = dy * inv_h;
-      mom.add(w, xs, ys);
-      fr.add(w, xs, ys, rho[j] - rho0);
-      fu.add(w, xs, ys, u[j]);
-      fv.add(w, xs, ys, v[j]);
-      fw.add(w, xs, ys, vol[j]);
-    }
+    const auto listed = [&](auto&& visit) {
+      for (std::uint32_t q = off[a]; q < off[a + 1]; ++q) visit(list[q]);
+    };
+    for_each_point_pair(p, per, kernel, gp.interpolation, listed, detail::AnyNeighbour{},
+                        [&](const PointPair& q) {
+                          const std::uint32_t j = q.j;
+                          const double w = q.w * vol[j];
+                          mom.add(w, q.xs, q.ys);
+                          fr.add(w, q.xs, q.ys, rho[j] - rho0);
+                          fu.add(w, q.xs, q.ys, u[j]);
+                          fv.add(w, q.xs, q.ys, v[j]);
+                          fw.add(w, q.xs, q.ys, vol[j]);
+                        });
     double drho_i = 0.0, gx_i = 0.0, gy_i = 0.0;
     const double uwx = surf.velocity[0] + gp.velocity[0], uwy = surf.velocity[1] + gp.velocity[1];
     double ui = uwx, vi = uwy;

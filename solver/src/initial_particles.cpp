@@ -37,7 +37,7 @@ void add_fluid_lattice(const Scene& scene, const Physics& physics, Particles& pa
             p += scene.taylor_green->pressure(r, 0.0);
             break;
         }
-        const double rho = physics.rho0 + p / (physics.c0 * physics.c0);
+        const double rho = physics.density(p);
         particles.add(r, u, rho, rho * ax * ay, Kind::kFluid);
       }
     }

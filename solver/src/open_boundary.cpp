@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sph/pair_view.hpp"
 #include "sph/ramp.hpp"
 
 namespace sph {
@@ -43,9 +44,8 @@ OpenBoundary::OpenBoundary(const Scene& scene)
 }
 
 void OpenBoundary::initialise(Particles& particles, const Scene& scene, const Physics& physics) {
-  const double rho_out = physics.rho0 + outflow_.pressure / (physics.c0 * physics.c0);
-  const double rho_in =
-      physics.rho0 + scene.input.initial.background_pressure / (physics.c0 * physics.c0);
+  const double rho_out = physics.density(outflow_.pressure);
+  const double rho_in = physics.density(scene.input.initial.background_pressure);
   const Vec u_fluid = scene.input.initial.flow == InitialFlow::kUniform
                           ? scene.input.initial.velocity
                           : Vec::Zero();
@@ -73,28 +73,23 @@ void OpenBoundary::before_rates(StageContext& ctx) {
     if (p.kind[i] == Kind::kOutflow) outflow_index_.push_back(static_cast<std::uint32_t>(i));
   }
   const NeighbourSearch& nb = ctx.neighbours;
-  const Periodicity per = nb.periodicity();
   const WendlandC2& kernel = ph.kernel;
   const double* __restrict x = p.r[0].data();
   const double* __restrict y = p.r[1].data();
   const double* __restrict rho = p.rho.data();
   const double* __restrict vol = f.vol.data();
   const Kind* __restrict kind = p.kind.data();
-  const double s2 = kernel.support2;
   // The Shepard average of the fluid around the mirror point (xm, ym): (Σ W V, Σ W V ρ,
   // Σ W V u, Σ W V v).
+  const auto fluid = [kind](std::uint32_t j) { return kind[j] == Kind::kFluid; };
   const auto around = [&](double xm, double ym, double& w, double& wr, double& wu, double& wv) {
     w = wr = wu = wv = 0.0;
-    nb.for_each_candidate(Vec(xm, ym), [&](std::uint32_t j) {
-      if (kind[j] != Kind::kFluid) return;
-      const double dx = per.delta(0, x[j] - xm), dy = per.delta(1, y[j] - ym);
-      const double d2 = dx * dx + dy * dy;
-      if (d2 >= s2) return;
-      const double wj = kernel.w(std::sqrt(d2)) * vol[j];
+    for_each_point_pair(p, nb, kernel, Vec(xm, ym), fluid, [&](const PointPair& q) {
+      const double wj = q.w * vol[q.j];
       w += wj;
-      wr += wj * rho[j];
-      wu += wj * p.u[0][j];
-      wv += wj * p.u[1][j];
+      wr += wj * rho[q.j];
+      wu += wj * p.u[0][q.j];
+      wv += wj * p.u[1][q.j];
     });
   };
 
@@ -132,7 +127,7 @@ void OpenBoundary::before_rates(StageContext& ctx) {
     for (std::uint32_t i : outflow_index_) sum_u += p.u[0][i];
     p_out += ph.rho0 * ph.c0 * (sum_u / static_cast<double>(n_out) - u_in[0]);
   }
-  const double rho_out = ph.rho0 + p_out / (ph.c0 * ph.c0);
+  const double rho_out = ph.density(p_out);
 #pragma omp parallel for schedule(static)
   for (std::size_t k = 0; k < n_out; ++k) {
     const std::size_t i = outflow_index_[k];

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "sph/pair_view.hpp"
+
 namespace sph {
 namespace {
 
@@ -23,17 +25,12 @@ struct PackSet {
 Vec gradient_sum(const PackSet& s, const NeighbourSearch& nb, const WendlandC2& kernel,
                  std::size_t i) {
   const Particles& p = s.particles;
-  const Periodicity per = nb.periodicity();
-  const double xi = p.r[0][i], yi = p.r[1][i];
   double gx = 0, gy = 0;
-  for (std::uint32_t j : nb.neighbours(i)) {
-    const double dx = per.delta(0, p.r[0][j] - xi), dy = per.delta(1, p.r[1][j] - yi);
-    const double r2 = dx * dx + dy * dy;
-    if (r2 >= kernel.support2) continue;
-    const double f = kernel.f(std::sqrt(r2)) * p.m[j] / p.rho[j];
-    gx -= f * dx;  // ∇_i W_ij = F r_ij = -F r_ji
-    gy -= f * dy;
-  }
+  PairView(p, nb, UniformSmoothing(kernel)).for_each(i, [&](const Pair& q) {
+    const double f = q.f * p.m[q.j] / p.rho[q.j];
+    gx -= f * q.dx;  // ∇_i W_ij = F r_ij = -F r_ji
+    gy -= f * q.dy;
+  });
   return Vec(gx, gy);
 }
 

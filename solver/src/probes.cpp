@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "sph/mls.hpp"
+#include "sph/pair_view.hpp"
 
 namespace sph {
 namespace {
@@ -38,21 +39,14 @@ double height(const Particles& p, std::size_t rows, double floor, double x, doub
 
 double interpolate_pressure(const Particles& particles, const NeighbourSearch& neighbours,
                             const Physics& physics, const Vec& x) {
-  const Periodicity per = neighbours.periodicity();
-  const WendlandC2& kernel = physics.kernel;
   MlsMoments mom;
   MlsField fp;
-  neighbours.for_each_candidate(x, [&](std::uint32_t j) {
-    if (particles.kind[j] != Kind::kFluid) return;
-    const double dx = per.delta(0, particles.r[0][j] - x[0]);
-    const double dy = per.delta(1, particles.r[1][j] - x[1]);
-    const double d2 = dx * dx + dy * dy;
-    if (d2 >= kernel.support2) return;
-    const double rho = particles.rho[j];
-    const double w = kernel.w(std::sqrt(d2)) * particles.m[j] / rho;
-    const double xs = dx * kernel.inv_h, ys = dy * kernel.inv_h;
-    mom.add(w, xs, ys);
-    fp.add(w, xs, ys, physics.pressure(rho));
+  const auto fluid = [&](std::uint32_t j) { return particles.kind[j] == Kind::kFluid; };
+  for_each_point_pair(particles, neighbours, physics.kernel, x, fluid, [&](const PointPair& q) {
+    const double rho = particles.rho[q.j];
+    const double w = q.w * particles.m[q.j] / rho;
+    mom.add(w, q.xs, q.ys);
+    fp.add(w, q.xs, q.ys, physics.pressure(rho));
   });
   if (mom.a00 <= kDryShepard) return 0.0;
   const MlsSystem sys(mom);

@@ -28,6 +28,7 @@ Physics physics_of(const Scene& s) {
   p.body_force = s.body_force;
   p.dx = s.dx;
   p.kernel = WendlandC2(s.h);
+  p.levels = LevelKernels(s.h, 0);
   return p;
 }
 

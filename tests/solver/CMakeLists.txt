@@ -4,6 +4,7 @@ sph_add_test(solver_unit_tests LABELS unit
     coefficients_test.cpp
     kernel_test.cpp
     neighbour_search_test.cpp
+    pair_view_test.cpp
     run_test.cpp
     scheme_test.cpp
     vorticity_test.cpp

@@ -12,6 +12,7 @@ namespace sph {
 struct WendlandC2 {
   static_assert(kDim == 2, "normalisation below is the 2D one; 3D uses 21/(16 pi h^3)");
 
+  WendlandC2() : WendlandC2(1.0) {}
   explicit WendlandC2(double smoothing_length)
       : h(smoothing_length),
         inv_h(1.0 / smoothing_length),
@@ -28,29 +29,33 @@ struct WendlandC2 {
   double w_norm;    // 7/(4 pi h^2)
   double f_norm;    // -35/(4 pi h^4)
 
-  // W(r) = 7/(4 pi h^2) (1 - q/2)^4 (2q + 1), q = r/h in [0, 2].
-  double w(double r) const {
-    const double q = r * inv_h;
-    if (q >= 2.0) return 0.0;
-    const double t = 1.0 - 0.5 * q;
+  // The kernel in its own variables, q = r/h and t = 1 - q/2 (both inside the support): the
+  // pair view (pair_view.hpp) evaluates these once per pair, and w(), dw() and f() below are
+  // written on them, so the kernel's formula lives here alone.
+  double t_of(double r) const { return 1.0 - 0.5 * r * inv_h; }
+  // W = 7/(4 pi h^2) t^4 (2q + 1).
+  double w_at(double q, double t) const {
     const double t2 = t * t;
     return w_norm * t2 * t2 * (2.0 * q + 1.0);
   }
+  // F = (dW/dr)/r = -35/(4 pi h^4) t^3.
+  double f_at(double t) const { return f_norm * t * t * t; }
 
-  // dW/dr = -35/(4 pi h^3) q (1 - q/2)^3.
-  double dw(double r) const {
+  // W(r), q = r/h in [0, 2].
+  double w(double r) const {
     const double q = r * inv_h;
     if (q >= 2.0) return 0.0;
-    const double t = 1.0 - 0.5 * q;
-    return f_norm * h * q * t * t * t;
+    return w_at(q, 1.0 - 0.5 * q);
   }
 
-  // F(r) = (dW/dr)/r = -35/(4 pi h^4) (1 - q/2)^3; zero outside the support.
+  // dW/dr = F(r) r = -35/(4 pi h^3) q (1 - q/2)^3.
+  double dw(double r) const { return f(r) * r; }
+
+  // F(r) = (dW/dr)/r; zero outside the support.
   double f(double r) const {
     const double q = r * inv_h;
     if (q >= 2.0) return 0.0;
-    const double t = 1.0 - 0.5 * q;
-    return f_norm * t * t * t;
+    return f_at(1.0 - 0.5 * q);
   }
 };
 

@@ -32,7 +32,8 @@ struct Particles {
   std::vector<std::int64_t> id;             // unique over the whole run
   std::vector<Kind> kind;
   std::vector<std::uint8_t> flags;
-  std::int64_t next_id = 0;  // the id the next created particle gets
+  std::vector<std::uint8_t> level;  // refinement level, 0 the coarsest (smoothing.hpp)
+  std::int64_t next_id = 0;         // the id the next created particle gets
 
   std::size_t size() const { return rho.size(); }
 
@@ -48,6 +49,7 @@ struct Particles {
     f("id", id);
     f("kind", kind);
     f("flags", flags);
+    f("level", level);
   }
   template <class F>
   void for_each_field(F&& f) const {
@@ -72,6 +74,7 @@ struct Particles {
     id[i] = next_id++;
     kind[i] = k;
     flags[i] = 0;
+    level[i] = 0;
     return i;
   }
 

@@ -162,7 +162,7 @@ void GhostBoundary::rebuild_lists(const StageContext& ctx) {
       f.grad_rho[dd][g] = 0.0;
     }
   }
-  built_for_ = nb.builds();
+  built_for_ = nb.generation();
   built_ = true;
 }
 
@@ -291,7 +291,7 @@ void GhostBoundary::before_rates(StageContext& ctx) {
         "ghost_boundary: {} ghosts expected after particle {}, but there are {} particles",
         ghosts_.size(), ctx.rows + offset_, ctx.particles.size()));
   }
-  if (!built_ || ctx.neighbours.builds() != built_for_) rebuild_lists(ctx);
+  if (!built_ || ctx.neighbours.generation() != built_for_) rebuild_lists(ctx);
   update_ghosts(ctx);
 }
 

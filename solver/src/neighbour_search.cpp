@@ -68,55 +68,52 @@ void NeighbourSearch::build(const Particles& p, std::size_t rows) {
   ++builds_;
 }
 
-void NeighbourSearch::build_from(const std::array<std::vector<double>, kDim>& positions,
-                                 std::size_t rows, std::size_t builds) {
-  build_lists(positions, rows);
-  builds_ = builds;
+void NeighbourSearch::sort_into_cells(const std::array<std::vector<double>, kDim>& r) {
+  // Counting sort of all particles by cell (stable: increasing index within a cell).
+  const std::size_t n = r[0].size();
+  const std::size_t ncells = static_cast<std::size_t>(cells_[0]) * cells_[1];
+  cell_.resize(n);
+  cell_start_.assign(ncells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    cell_[i] = static_cast<std::uint32_t>(cell_of(r, i));
+    ++cell_start_[cell_[i] + 1];
+  }
+  for (std::size_t c = 0; c < ncells; ++c) cell_start_[c + 1] += cell_start_[c];
+  sorted_.resize(n);
+  std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) sorted_[fill[cell_[i]]++] = static_cast<std::uint32_t>(i);
+}
+
+template <class Visit>
+void NeighbourSearch::scan(const std::array<std::vector<double>, kDim>& r, std::size_t i,
+                           Visit&& visit) const {
+  static_assert(kDim == 2);
+  const double* x = r[0].data();
+  const double* y = r[1].data();
+  const double r2max = radius_ * radius_;
+  const int cx0 = static_cast<int>(cell_[i] % cells_[0]);
+  const int cy0 = static_cast<int>(cell_[i] / cells_[0]);
+  for (int oy = -1; oy <= 1; ++oy) {
+    const int cy = neighbour_cell(1, cy0 + oy);
+    if (cy < 0) continue;
+    for (int ox = -1; ox <= 1; ++ox) {
+      const int cx = neighbour_cell(0, cx0 + ox);
+      if (cx < 0) continue;
+      const std::size_t c = static_cast<std::size_t>(cy) * cells_[0] + cx;
+      for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+        const std::uint32_t j = sorted_[k];
+        if (j == i) continue;
+        const double dx = periodicity_.delta(0, x[j] - x[i]);
+        const double dy = periodicity_.delta(1, y[j] - y[i]);
+        if (dx * dx + dy * dy < r2max) visit(j);
+      }
+    }
+  }
 }
 
 void NeighbourSearch::build_lists(const std::array<std::vector<double>, kDim>& r,
                                   std::size_t rows) {
-  static_assert(kDim == 2);
-  const std::size_t n = r[0].size();
-  const std::size_t ncells = static_cast<std::size_t>(cells_[0]) * cells_[1];
-
-  // Counting sort of all particles by cell (stable: increasing index within a cell).
-  std::vector<std::uint32_t> cell(n);
-  cell_start_.assign(ncells + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    cell[i] = static_cast<std::uint32_t>(cell_of(r, i));
-    ++cell_start_[cell[i] + 1];
-  }
-  for (std::size_t c = 0; c < ncells; ++c) cell_start_[c + 1] += cell_start_[c];
-  sorted_.resize(n);
-  {
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) sorted_[fill[cell[i]]++] = static_cast<std::uint32_t>(i);
-  }
-
-  const double* x = r[0].data();
-  const double* y = r[1].data();
-  const double r2max = radius_ * radius_;
-  const auto row_cells = [&](std::size_t i, auto&& visit) {
-    const int cx0 = static_cast<int>(cell[i] % cells_[0]);
-    const int cy0 = static_cast<int>(cell[i] / cells_[0]);
-    for (int oy = -1; oy <= 1; ++oy) {
-      const int cy = neighbour_cell(1, cy0 + oy);
-      if (cy < 0) continue;
-      for (int ox = -1; ox <= 1; ++ox) {
-        const int cx = neighbour_cell(0, cx0 + ox);
-        if (cx < 0) continue;
-        const std::size_t c = static_cast<std::size_t>(cy) * cells_[0] + cx;
-        for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-          const std::uint32_t j = sorted_[k];
-          if (j == i) continue;
-          const double dx = periodicity_.delta(0, x[j] - x[i]);
-          const double dy = periodicity_.delta(1, y[j] - y[i]);
-          if (dx * dx + dy * dy < r2max) visit(j);
-        }
-      }
-    }
-  };
+  sort_into_cells(r);
 
   // One scan of the candidates: each thread fills its own buffer for a contiguous range of rows
   // (per-row counts go to offsets_), then the buffers are copied into place. The list is the
@@ -132,7 +129,7 @@ void NeighbourSearch::build_lists(const std::array<std::vector<double>, kDim>& r
     buf.clear();
     for (std::size_t i = lo; i < hi; ++i) {
       const std::size_t before = buf.size();
-      row_cells(i, [&](std::uint32_t j) { buf.push_back(j); });
+      scan(r, i, [&](std::uint32_t j) { buf.push_back(j); });
       offsets_[i + 1] = static_cast<std::uint32_t>(buf.size() - before);
     }
 #pragma omp barrier
@@ -146,7 +143,102 @@ void NeighbourSearch::build_lists(const std::array<std::vector<double>, kDim>& r
 
   if (&r != &built_at_) built_at_ = r;
   rows_ = rows;
+  built_size_ = r[0].size();
+}
+
+void NeighbourSearch::update(const Particles& p, std::span<const std::uint32_t> old_index,
+                             std::size_t rows) {
+  const std::size_t n = p.size();
+  const std::size_t old_rows = rows_;
+  // The new index of each old particle (kAdded for a removed one), and the reference positions.
+  std::vector<std::uint32_t> new_of_old(built_size_, kAdded);
+  std::array<std::vector<double>, kDim> ref;
+  for (auto& v : ref) v.resize(n);
+  std::vector<std::uint32_t> added;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t o = old_index[i];
+    if (o == kAdded)
+      added.push_back(static_cast<std::uint32_t>(i));
+    else
+      new_of_old[o] = static_cast<std::uint32_t>(i);
+    for (int d = 0; d < kDim; ++d) {
+      const auto k = static_cast<std::size_t>(d);
+      ref[k][i] = o == kAdded ? p.r[k][i] : built_at_[k][o];
+    }
+  }
+  sort_into_cells(ref);
+
+  // The added particles' pairs with the rows that were kept: (row, added particle), by row.
+  std::vector<std::uint32_t> extra_count(rows + 1, 0);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> extra;
+  for (std::uint32_t a : added) {
+    scan(ref, a, [&](std::uint32_t j) {
+      if (j < rows && old_index[j] != kAdded && old_index[j] < old_rows) extra.emplace_back(j, a);
+    });
+  }
+  std::sort(extra.begin(), extra.end());
+  for (const auto& e : extra) ++extra_count[e.first + 1];
+  for (std::size_t i = 0; i < rows; ++i) extra_count[i + 1] += extra_count[i];
+
+  // Each row: the old row renumbered (removed particles dropped) and its added pairs; a row with
+  // no old row is searched. Built as build_lists() does, thread by thread.
+  std::vector<std::uint32_t> offsets(rows + 1, 0);
+  std::vector<std::uint32_t> indices;
+  thread_buffers_.resize(static_cast<std::size_t>(omp_get_max_threads()));
+#pragma omp parallel
+  {
+    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t lo = rows * t / nt, hi = rows * (t + 1) / nt;
+    auto& buf = thread_buffers_[t];
+    buf.clear();
+    for (std::size_t i = lo; i < hi; ++i) {
+      const std::size_t before = buf.size();
+      const std::uint32_t o = old_index[i];
+      if (o != kAdded && o < old_rows) {
+        for (std::uint32_t k = offsets_[o]; k < offsets_[o + 1]; ++k) {
+          const std::uint32_t j = new_of_old[indices_[k]];
+          if (j != kAdded) buf.push_back(j);
+        }
+        for (std::uint32_t k = extra_count[i]; k < extra_count[i + 1]; ++k) {
+          buf.push_back(extra[k].second);
+        }
+      } else {
+        scan(ref, i, [&](std::uint32_t j) { buf.push_back(j); });
+      }
+      offsets[i + 1] = static_cast<std::uint32_t>(buf.size() - before);
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      for (std::size_t i = 0; i < rows; ++i) offsets[i + 1] += offsets[i];
+      indices.resize(offsets[rows]);
+    }
+    if (lo < hi) std::copy(buf.begin(), buf.end(), indices.begin() + offsets[lo]);
+  }
+  offsets_ = std::move(offsets);
+  indices_ = std::move(indices);
+  built_at_ = std::move(ref);
+  rows_ = rows;
   built_size_ = n;
+  ++updates_;
+}
+
+void NeighbourSearch::restore(const std::array<std::vector<double>, kDim>& positions,
+                              std::vector<std::uint32_t> offsets,
+                              std::vector<std::uint32_t> indices, std::size_t builds,
+                              std::size_t updates) {
+  if (offsets.empty() || offsets.back() != indices.size()) {
+    throw std::invalid_argument("the checkpoint's neighbour list is inconsistent");
+  }
+  sort_into_cells(positions);
+  built_at_ = positions;
+  offsets_ = std::move(offsets);
+  indices_ = std::move(indices);
+  rows_ = offsets_.size() - 1;
+  built_size_ = positions[0].size();
+  builds_ = builds;
+  updates_ = updates;
 }
 
 bool NeighbourSearch::needs_rebuild(const Particles& p) const {

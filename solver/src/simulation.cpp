@@ -69,7 +69,7 @@ Simulation::~Simulation() = default;
 void Simulation::add_module(std::unique_ptr<Module> module) {
   module->initialise(particles_, scene_, physics_);
   modules_.push_back(std::move(module));
-  keep_ghosts_last();
+  if (keep_ghosts_last()) force_rebuild_ = true;
 }
 
 std::size_t Simulation::rows() const {
@@ -78,10 +78,10 @@ std::size_t Simulation::rows() const {
   return static_cast<std::size_t>(first_ghost - particles_.kind.begin());
 }
 
-void Simulation::keep_ghosts_last() {
+bool Simulation::keep_ghosts_last() {
   const auto& kind = particles_.kind;
   if (std::is_partitioned(kind.begin(), kind.end(), [](Kind k) { return k != Kind::kGhost; })) {
-    return;
+    return false;
   }
   std::vector<std::uint32_t> order;
   order.reserve(kind.size());
@@ -92,7 +92,37 @@ void Simulation::keep_ghosts_last() {
     if (kind[i] == Kind::kGhost) order.push_back(static_cast<std::uint32_t>(i));
   }
   particles_.permute(order);
-  force_rebuild_ = true;
+  return true;
+}
+
+void Simulation::follow_particle_set(const std::vector<std::int64_t>& ids_before,
+                                     std::int64_t next_id_before) {
+  keep_ghosts_last();
+  if (force_rebuild_ || neighbours_.builds() == 0 ||
+      neighbours_.built_positions()[0].size() != ids_before.size()) {
+    force_rebuild_ = true;
+    return;
+  }
+  // Removing particles (compact) and moving the ghosts last keep the others' order, and added
+  // particles have ids from next_id_before on: one merge of the two id sequences finds where each
+  // particle was.
+  const std::size_t n = particles_.size();
+  std::vector<std::uint32_t> old_index(n);
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int64_t id = particles_.id[i];
+    if (id >= next_id_before) {
+      old_index[i] = NeighbourSearch::kAdded;
+      continue;
+    }
+    while (k < ids_before.size() && ids_before[k] != id) ++k;
+    if (k == ids_before.size()) {  // an order this merge does not follow: search anew
+      force_rebuild_ = true;
+      return;
+    }
+    old_index[i] = static_cast<std::uint32_t>(k++);
+  }
+  neighbours_.update(particles_, old_index, rows());
 }
 
 std::vector<std::string> Simulation::module_names() const {
@@ -262,14 +292,18 @@ void Simulation::step() {
   if (!modules_.empty()) {
     const std::size_t before = particles_.size();
     const std::int64_t next_id = particles_.next_id;
+    ids_before_.assign(particles_.id.begin(), particles_.id.end());
     StageContext ctx = context(t_, RungeKutta4::kStages - 1);
     for (auto& m : modules_) {
       ScopedTimer timer(times_, m->name());
       m->after_step(ctx);
     }
     // A module that adds particles appends them after the ghosts, even when it removes as many
-    // (an open channel): the ghosts go back last, which also forces the neighbour rebuild.
-    if (particles_.size() != before || particles_.next_id != next_id) keep_ghosts_last();
+    // (an open channel): the ghosts go back last, and the neighbour list follows.
+    if (particles_.size() != before || particles_.next_id != next_id) {
+      ScopedTimer timer(times_, "neighbours");
+      follow_particle_set(ids_before_, next_id);
+    }
   }
   check_blowup();
 }
@@ -486,6 +520,7 @@ nlohmann::json Simulation::summary() const {
       {"particle_steps_per_s", wall_s > 0 ? particle_steps_ / wall_s : 0.0},
       {"modules", modules},
       {"neighbour_builds", neighbours_.builds()},
+      {"neighbour_updates", neighbours_.updates()},
       {"dx", scene_.dx},
       {"h", physics_.kernel.h},
       {"c0", physics_.c0},
@@ -528,9 +563,13 @@ CheckpointData Simulation::checkpoint() const {
   if (!force_rebuild_ && neighbours_.builds() > 0) {
     a.put("neighbours_x", neighbours_.built_positions()[0]);
     a.put("neighbours_y", neighbours_.built_positions()[1]);
-    a.put("neighbour_rows", static_cast<std::int64_t>(neighbours_.rows()));
+    a.put("neighbour_offsets",
+          std::vector<std::int64_t>(neighbours_.offsets().begin(), neighbours_.offsets().end()));
+    a.put("neighbour_indices",
+          std::vector<std::int64_t>(neighbours_.indices().begin(), neighbours_.indices().end()));
   }
   a.put("neighbour_builds", static_cast<std::int64_t>(neighbours_.builds()));
+  a.put("neighbour_updates", static_cast<std::int64_t>(neighbours_.updates()));
   std::vector<double> seconds;
   std::string names;
   for (const auto& [name, s] : times_.entries()) {
@@ -628,9 +667,16 @@ void Simulation::restore(const CheckpointData& data) {
   }
   force_rebuild_ = true;
   if (a.has("neighbours_x")) {
-    neighbours_.build_from({a.doubles("neighbours_x"), a.doubles("neighbours_y")},
-                           static_cast<std::size_t>(a.integer("neighbour_rows")),
-                           static_cast<std::size_t>(a.integer("neighbour_builds")));
+    // The list itself, not a build from its reference positions: after updates the rows' order
+    // is not a build's, and the sums in the pair loops follow it.
+    const auto as_u32 = [](const std::vector<std::int64_t>& v) {
+      return std::vector<std::uint32_t>(v.begin(), v.end());
+    };
+    neighbours_.restore({a.doubles("neighbours_x"), a.doubles("neighbours_y")},
+                        as_u32(a.integers("neighbour_offsets")),
+                        as_u32(a.integers("neighbour_indices")),
+                        static_cast<std::size_t>(a.integer("neighbour_builds")),
+                        static_cast<std::size_t>(a.integer("neighbour_updates")));
     force_rebuild_ = false;
   }
   resume_time_ = t_;  // rows after the checkpoint are written again by the resumed run

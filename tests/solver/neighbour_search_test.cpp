@@ -94,6 +94,84 @@ TEST_P(NeighbourSearchTest, StaysValidUntilHalfTheSkin) {
   EXPECT_TRUE(ns.needs_rebuild(p));
 }
 
+// Many rounds of removals and insertions (an open channel's, a refinement's), with the rows
+// followed by update(): after each round the list holds exactly the pairs a full build from the
+// same reference positions holds, and every pair within the support of the present positions.
+TEST_P(NeighbourSearchTest, UpdatesHoldTheSamePairsAsARebuild) {
+  const Vec lo(0.0, 0.0), hi(1.0, 1.0);
+  const double support = 0.1, skin = 0.04;
+  const Periodicity per(lo, hi, GetParam().periodic);
+  Particles p = random_points(800, lo, hi, 13);
+  const std::size_t ghosts = 100;  // the last particles are no rows, as ghosts are
+  for (std::size_t i = p.size() - ghosts; i < p.size(); ++i) p.kind[i] = Kind::kGhost;
+  NeighbourSearch ns(lo, hi, per, support, skin);
+  ns.build(p, p.size() - ghosts);
+  std::mt19937 gen(17);
+  std::uniform_real_distribution<double> ux(lo[0], hi[0]), uy(lo[1], hi[1]);
+  std::uniform_real_distribution<double> jiggle(-0.2 * skin, 0.2 * skin);
+  for (int round = 0; round < 40; ++round) {
+    const std::size_t rows = p.size() - ghosts;
+    // Remove about 3 % of the rows, append as many new particles before the ghosts.
+    std::vector<std::uint8_t> keep(p.size(), 1);
+    std::uniform_int_distribution<std::size_t> pick(0, rows - 1);
+    for (int k = 0; k < 25; ++k) keep[pick(gen)] = 0;
+    std::vector<std::uint32_t> old_index;
+    for (std::uint32_t i = 0; i < p.size(); ++i) {
+      if (keep[i]) old_index.push_back(i);
+    }
+    p.compact(keep);
+    const std::size_t kept_rows = p.size() - ghosts;
+    Particles q;  // the new particles go between the kept rows and the ghosts
+    for (int k = 0; k < 20 + round % 7; ++k)
+      q.add(Vec(ux(gen), uy(gen)), Vec::Zero(), 1.0, 1.0, Kind::kFluid);
+    std::vector<std::uint32_t> order;
+    Particles merged = p;
+    merged.resize(p.size() + q.size());
+    for (std::size_t i = 0; i < kept_rows; ++i) order.push_back(static_cast<std::uint32_t>(i));
+    for (std::size_t k = 0; k < q.size(); ++k) {
+      const std::size_t at = p.size() + k;
+      merged.r[0][at] = q.r[0][k];
+      merged.r[1][at] = q.r[1][k];
+      merged.kind[at] = Kind::kFluid;
+      order.push_back(static_cast<std::uint32_t>(at));
+    }
+    for (std::size_t i = kept_rows; i < p.size(); ++i)
+      order.push_back(static_cast<std::uint32_t>(i));
+    merged.permute(order);
+    std::vector<std::uint32_t> old_of_merged(merged.size(), NeighbourSearch::kAdded);
+    for (std::size_t i = 0; i < merged.size(); ++i) {
+      if (order[i] < p.size()) old_of_merged[i] = old_index[order[i]];
+    }
+    p = merged;
+    ns.update(p, old_of_merged, p.size() - ghosts);
+    ASSERT_FALSE(ns.needs_rebuild(p)) << "round " << round;
+    // A little motion, well inside half the skin from the references.
+    if (round % 10 == 9) {
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        p.r[0][i] = ns.built_positions()[0][i] + jiggle(gen);
+        p.r[1][i] = ns.built_positions()[1][i] + jiggle(gen);
+      }
+      ASSERT_FALSE(ns.needs_rebuild(p));
+    }
+    Particles ref = p;
+    ref.r = ns.built_positions();
+    NeighbourSearch fresh(lo, hi, per, support, skin);
+    fresh.build(ref, p.size() - ghosts);
+    ASSERT_EQ(listed(ref, ns, support + skin), listed(ref, fresh, support + skin)) << round;
+    ASSERT_EQ(ns.indices().size(), fresh.indices().size()) << round;
+    // The rows of particles, within the support now (ghost rows are not listed).
+    const auto now = listed(p, ns, support);
+    const auto all = brute_force(p, per, support);
+    std::set<std::pair<std::uint32_t, std::uint32_t>> row_pairs;
+    for (const auto& e : all) {
+      if (e.first < p.size() - ghosts) row_pairs.insert(e);
+    }
+    ASSERT_EQ(now, row_pairs) << round;
+  }
+  EXPECT_EQ(ns.builds(), 1u);
+  EXPECT_EQ(ns.updates(), 40u);
+}
+
 INSTANTIATE_TEST_SUITE_P(Periodicity, NeighbourSearchTest,
                          ::testing::Values(Layout{{false, false}, "none"},
                                            Layout{{true, false}, "x"},

@@ -143,7 +143,7 @@ class GhostBoundary final : public Module {
 
   // Rebuilt with the neighbour list: the ghosts a fluid particle can see, and for each the
   // fluid particles around its interpolation point, in compressed-row form.
-  std::size_t built_for_ = 0;  // NeighbourSearch::builds() the lists were made for
+  std::size_t built_for_ = 0;  // NeighbourSearch::generation() the lists were made for
   bool built_ = false;
   std::vector<std::uint8_t> seen_;
   std::vector<std::uint32_t> count_;

@@ -3,6 +3,11 @@
 // until some particle has moved more than skin/2 since it was built; the pair loops skip the
 // candidates beyond the support. O(N) to build, deterministic order: cells are scanned in a
 // fixed order and each cell lists its particles by increasing index.
+//
+// A change of the particle set (open boundaries, later splitting and merging) is followed by
+// update() instead of a build: the kept particles keep their rows and reference positions, an
+// added particle takes its present position as its reference, and the list is then the one a
+// build from the reference positions would hold, with no distance computed for the kept pairs.
 #pragma once
 
 #include <cstdint>
@@ -29,11 +34,19 @@ class NeighbourSearch {
 
   // Rebuilds the cell list over all particles and the neighbour list of particles [0, rows).
   void build(const Particles& p, std::size_t rows);
-  // Rebuilds the list as it was built from `positions` (saved by a checkpoint through
-  // built_positions()): a restarted run then makes every later decision as the original did.
-  void build_from(const std::array<std::vector<double>, kDim>& positions, std::size_t rows,
-                  std::size_t builds);
   const std::array<std::vector<double>, kDim>& built_positions() const { return built_at_; }
+
+  // Marks a particle added since the last build or update, in update()'s old_index.
+  static constexpr std::uint32_t kAdded = 0xffffffffu;
+  // Follows a change of the particle set: particle i was particle old_index[i] at the last build
+  // or update (kAdded for a new one); the particles not named were removed. `rows` is the new
+  // row count. The rows of kept particles keep their pairs, renumbered; an added particle's row
+  // is searched from the cells, and it is added to its neighbours' rows.
+  void update(const Particles& p, std::span<const std::uint32_t> old_index, std::size_t rows);
+  // Restores a list saved by a checkpoint (built_positions(), offsets(), indices()).
+  void restore(const std::array<std::vector<double>, kDim>& positions,
+               std::vector<std::uint32_t> offsets, std::vector<std::uint32_t> indices,
+               std::size_t builds, std::size_t updates);
   // True when the list no longer covers every pair within the support.
   bool needs_rebuild(const Particles& p) const;
 
@@ -44,6 +57,9 @@ class NeighbourSearch {
   const std::vector<std::uint32_t>& indices() const { return indices_; }
   std::size_t rows() const { return rows_; }
   std::size_t builds() const { return builds_; }
+  std::size_t updates() const { return updates_; }
+  // Changes with every build and update: whoever keeps indices into the particles checks it.
+  std::size_t generation() const { return builds_ + updates_; }
   double support() const { return support_; }
   double radius() const { return radius_; }
   const Periodicity& periodicity() const { return periodicity_; }
@@ -72,6 +88,11 @@ class NeighbourSearch {
   int cell_coordinate(int d, double x) const;
   std::size_t cell_of(const std::array<std::vector<double>, kDim>& r, std::size_t i) const;
   void build_lists(const std::array<std::vector<double>, kDim>& r, std::size_t rows);
+  // The counting sort of the particles by the cells of positions r (cell_, cell_start_, sorted_).
+  void sort_into_cells(const std::array<std::vector<double>, kDim>& r);
+  // Calls visit(j) for every j != i within radius() of r_i, in the cells' order.
+  template <class Visit>
+  void scan(const std::array<std::vector<double>, kDim>& r, std::size_t i, Visit&& visit) const;
   // A neighbouring cell coordinate, wrapped along periodic axes; -1 when outside the grid.
   int neighbour_cell(int d, int c) const {
     const int n = cells_[static_cast<std::size_t>(d)];
@@ -88,6 +109,7 @@ class NeighbourSearch {
   std::array<int, kDim> cells_{};
   std::array<double, kDim> inv_cell_{};
 
+  std::vector<std::uint32_t> cell_;        // cell of each particle's reference position
   std::vector<std::uint32_t> cell_start_;  // particles of cell c: sorted_[cell_start_[c] ...)
   std::vector<std::uint32_t> sorted_;
   std::vector<std::uint32_t> offsets_;
@@ -97,6 +119,7 @@ class NeighbourSearch {
   std::size_t rows_ = 0;
   std::size_t built_size_ = 0;
   std::size_t builds_ = 0;
+  std::size_t updates_ = 0;
 };
 
 }  // namespace sph

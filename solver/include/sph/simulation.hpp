@@ -101,7 +101,12 @@ class Simulation {
   // `keep_order`, the particles (and the Runge–Kutta state, mid-step) are first reordered by
   // cell so that neighbours sit close in memory.
   void ensure_neighbours(bool keep_order = false);
-  void keep_ghosts_last();
+  // Moves the ghosts behind every other particle (stable); true when it had to.
+  bool keep_ghosts_last();
+  // After the modules changed the particle set (open boundaries): the neighbour list follows by
+  // an update (neighbour_search.hpp) where it can, rather than a rebuild.
+  void follow_particle_set(const std::vector<std::int64_t>& ids_before,
+                           std::int64_t next_id_before);
   double choose_dt();
   void check_blowup() const;
   std::map<std::string, double> exact_errors() const;
@@ -138,8 +143,9 @@ class Simulation {
   double wall_this_ = 0.0;
   double initial_kinetic_energy_ = -1.0;
   bool force_rebuild_ = true;
-  bool in_step_ = false;               // between the Runge–Kutta stages of a step
-  std::optional<double> resume_time_;  // set by restore(): the checkpoint's time
+  std::vector<std::int64_t> ids_before_;  // scratch of step(): the ids before the modules ran
+  bool in_step_ = false;                  // between the Runge–Kutta stages of a step
+  std::optional<double> resume_time_;     // set by restore(): the checkpoint's time
   std::optional<Diagnostics> last_diagnostics_;
   std::map<std::string, double> last_errors_;
 

@@ -1,7 +1,7 @@
 // sphd: the δ⁺-SPH simulation daemon, a durable job queue served as JSON-RPC 2.0 over NDJSON/TCP
 // (protocol/README.md).
 //   sphd --listen HOST:PORT --data DIR [--workers N] [--checkpoint-interval SECONDS]
-//        [--log-level L] [--token-file FILE] [--threads N] [...]
+//        [--log-level L] [--token-file FILE] [--threads N] [--http HOST:PORT] [...]
 // Exit status: 0 after a clean stop (SIGTERM, SIGINT), 1 on a runtime error, 2 on a bad command
 // line.
 #include <fmt/format.h>
@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
   std::string listen = fmt::format("127.0.0.1:{}", sph::server::kDefaultPort);
   std::string data_dir, token_file;
   std::string log_level = "info";
+  std::string http;
+  bool http_remote = false;
   app.add_option("--listen", listen,
                  "HOST:PORT to listen on; port 0 picks a free one (see DIR/endpoint)")
       ->capture_default_str();
@@ -69,6 +71,12 @@ int main(int argc, char** argv) {
   app.add_option("--max-depth", config.max_depth, "Deepest JSON nesting of a request")
       ->check(CLI::Range(std::size_t{8}, std::size_t{10000}))
       ->capture_default_str();
+  app.add_option("--http", http,
+                 "Also serve the browser dashboard (HTTP and WebSocket) on HOST:PORT; "
+                 "loopback only unless --http-allow-remote");
+  app.add_flag("--http-allow-remote", http_remote,
+               "Let --http listen on an address other than loopback (the token and the pages "
+               "then cross the network unencrypted: only on a trusted network)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -85,6 +93,22 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return kExitUsage;
+  }
+  if (!http.empty()) {
+    try {
+      config.http = sph::server::parse_listen_address(http);
+    } catch (const std::invalid_argument&) {
+      fmt::print(stderr, "error: --http {}: expected HOST:PORT\n", http);
+      return kExitUsage;
+    }
+    const std::string& h = config.http->host;
+    if (!http_remote && h.rfind("127.", 0) != 0 && h != "::1") {
+      fmt::print(stderr,
+                 "error: --http {}: not a loopback address; the dashboard is plain HTTP, so "
+                 "pass --http-allow-remote to serve it on a network you trust\n",
+                 http);
+      return kExitUsage;
+    }
   }
   if (!token_file.empty()) config.token_file = token_file;
   config.handle_signals = true;

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "asio.hpp"
+#include "http_server.hpp"
 #include "session.hpp"
 #include "sph/protocol/jsonrpc.hpp"
 #include "sph/server/data_dir.hpp"
@@ -45,6 +46,7 @@ struct Server::Impl {
   asio::io_context io{1};
   tcp::acceptor acceptor;
   asio::signal_set signals;
+  std::optional<HttpServer> http;  // the dashboard, with --http
   std::optional<asio::executor_work_guard<asio::io_context::executor_type>> work;
   std::map<std::uint64_t, std::weak_ptr<Session>> sessions;  // io thread only
   std::uint64_t next_session = 1;
@@ -86,6 +88,10 @@ void Server::start() {
   m.acceptor.bind(endpoint);
   m.acceptor.listen(asio::socket_base::max_listen_connections);
   m.port = m.acceptor.local_endpoint().port();
+  if (c.http) {
+    m.http.emplace(m.io, *m.service, *c.http);
+    m.http->start();
+  }
 
   m.scheduler->start();
   m.work.emplace(m.io.get_executor());
@@ -162,6 +168,7 @@ void Server::Impl::begin_shutdown(const char* why) {
   stopper = std::thread([this] {
     scheduler->stop();
     asio::post(io, [this] {
+      if (http) http->stop();
       for (auto& [id, weak] : sessions) {
         if (auto s = weak.lock()) s->shut_down();
       }

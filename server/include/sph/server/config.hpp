@@ -15,6 +15,12 @@ namespace sph::server {
 
 inline constexpr std::uint16_t kDefaultPort = 7878;
 
+struct ListenAddress {
+  std::string host;
+  std::uint16_t port = 0;
+  bool operator==(const ListenAddress&) const = default;
+};
+
 struct ServerConfig {
   std::string host = "127.0.0.1";
   std::uint16_t port = kDefaultPort;  // 0: any free port (see DIR/endpoint)
@@ -31,15 +37,12 @@ struct ServerConfig {
   std::size_t max_subscriptions = 256;  // per connection
   // A connection whose unsent replies pass this is closed (it sends without reading).
   std::size_t max_outgoing_bytes = std::size_t{64} << 20;
+  // The dashboard (HTTP and WebSocket, issue 18) listens here too; none when unset.
+  std::optional<ListenAddress> http;
   bool handle_signals = false;  // SIGTERM and SIGINT stop the server (sphd sets it)
   bool operator==(const ServerConfig&) const = default;
 };
 
-struct ListenAddress {
-  std::string host;
-  std::uint16_t port = 0;
-  bool operator==(const ListenAddress&) const = default;
-};
 // "HOST:PORT", "[IPv6]:PORT" or ":PORT" (127.0.0.1). Throws std::invalid_argument.
 ListenAddress parse_listen_address(std::string_view text);
 

@@ -243,7 +243,7 @@ class Plot {
     g.clearRect(0, 0, w, h);
     g.font = "12px system-ui, sans-serif";
     const pts = this.points;
-    const left = 52, right = 10, gap = 26, top = 8, bottom = 22;
+    const left = 58, right = 10, gap = 26, top = 8, bottom = 22;
     const ph = (h - top - bottom - gap) / 2;
     const t0 = pts.length ? pts[0].t : 0, t1 = pts.length ? pts[pts.length - 1].t : 1;
     const tx = (t) => left + (w - left - right) * (t1 > t0 ? (t - t0) / (t1 - t0) : 0.5);
@@ -262,14 +262,14 @@ class Plot {
       g.fillStyle = "#555";
       g.textAlign = "right";
       g.textBaseline = "middle";
-      for (const v of [lo + pad, (lo + hi) / 2, hi - pad]) g.fillText(num(v, 3), left - 4, ty(v));
-      g.save();
-      g.translate(12, y0 + ph / 2);
-      g.rotate(-Math.PI / 2);
-      g.textAlign = "center";
+      for (const v of [lo + pad, (lo + hi) / 2, hi - pad]) {
+        // Round-off around zero ("5.6e-17") reads as 0.
+        g.fillText(num(Math.abs(v) < 1e-9 * (hi - lo) ? 0 : v, 3), left - 4, ty(v));
+      }
+      g.textAlign = "left";
+      g.textBaseline = "top";
       g.fillStyle = color;
-      g.fillText(label, 0, 0);
-      g.restore();
+      g.fillText(label, left + 6, y0 + 4);
       g.strokeStyle = color;
       g.lineWidth = 1.5;
       g.beginPath();

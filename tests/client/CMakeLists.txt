@@ -21,3 +21,12 @@ sph_add_test(client_service_tests LABELS service
 target_compile_definitions(client_service_tests PRIVATE SPHD_PATH="$<TARGET_FILE:sphd>"
                                                         SPHCTL_PATH="$<TARGET_FILE:sphctl>")
 add_dependencies(client_service_tests sphd sphctl)
+
+# The Python client (client/python/sph_client) under pytest against a real sphd; skipped
+# (exit 77) where python3-pytest is missing (scripts/test.sh installs it).
+add_test(NAME python_client
+  COMMAND ${SPH_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/client/python/tests/run.py
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(python_client PROPERTIES
+  LABELS "service;python" TIMEOUT 600 SKIP_RETURN_CODE 77
+  ENVIRONMENT "SPHD=$<TARGET_FILE:sphd>")

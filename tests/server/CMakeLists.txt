@@ -20,3 +20,20 @@ sph_add_test(sphd_tests LABELS service
   TIMEOUT 300)
 target_compile_definitions(sphd_tests PRIVATE SPHD_PATH="$<TARGET_FILE:sphd>")
 add_dependencies(sphd_tests sphd)
+
+# The Python tests use Debian's python3, whose packages (python3-selenium, python3-pytest) they
+# need, rather than whatever python3 comes first on PATH.
+find_program(SPH_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT SPH_SYSTEM_PYTHON)
+  find_program(SPH_SYSTEM_PYTHON python3 REQUIRED)
+endif()
+
+# The dashboard (sphd --http) in headless Chromium; skipped (exit 77) where chromium,
+# chromium-driver or python3-selenium is missing (scripts/test.sh installs them). Its
+# screenshots go to build/screenshots/dashboard/.
+add_test(NAME dashboard_browser
+  COMMAND ${SPH_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/dashboard_test.py $<TARGET_FILE:sphd>
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(dashboard_browser PROPERTIES
+  LABELS "service;browser" TIMEOUT 420 SKIP_RETURN_CODE 77
+  ENVIRONMENT "SPH_SCREENSHOTS=${CMAKE_BINARY_DIR}/screenshots/dashboard")

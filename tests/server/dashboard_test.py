@@ -8,7 +8,8 @@ daemon's stored stream), submits a bad case and sees the error's JSON Pointer, c
 with the page's button, keeps 64 WebSockets subscribed at once, and lays out at phone width.
 Screenshots go to $SPH_SCREENSHOTS (default: a temp folder, printed at the end).
 
-Usage: dashboard_test.py SPHD   (from the project root). Exit 77 (skipped) without the browser.
+Usage: dashboard_test.py SPHD   (from the project root). Without the browser it checks the API
+and the WebSockets, then exits 77 (skipped).
 """
 
 from __future__ import annotations
@@ -39,10 +40,7 @@ try:
     from selenium.webdriver.common.by import By
 except ImportError:
     webdriver = None
-if webdriver is None or not os.path.exists(CHROMIUM) or not os.path.exists(DRIVER):
-    print("skipped: needs chromium, chromium-driver and python3-selenium (scripts/test.sh "
-          "installs them)")
-    sys.exit(SKIP)
+HAVE_BROWSER = webdriver is not None and os.path.exists(CHROMIUM) and os.path.exists(DRIVER)
 
 SPHD = sys.argv[1]
 work = Path(tempfile.mkdtemp(prefix="sph-dashboard."))
@@ -236,6 +234,11 @@ for i, (s, rest) in enumerate(sockets):
     s.close()
 
 # ---- the browser ----
+if not HAVE_BROWSER:
+    stop_sphd(p)
+    print("the API and WebSocket checks passed; the browser's are skipped: they need chromium, "
+          "chromium-driver and python3-selenium (scripts/test.sh installs them)")
+    sys.exit(SKIP)
 opts = webdriver.ChromeOptions()
 for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
           "--window-size=1280,900"):

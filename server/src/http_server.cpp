@@ -107,6 +107,12 @@ asio::awaitable<void> HttpServer::accept_loop() {
       co_await pause.async_wait(asio::redirect_error(asio::use_awaitable, ec));
       continue;
     }
+    if (http_.size() >= service_.config.max_connections) {
+      // Browsers keep a few connections per server; this many is a client gone wrong.
+      service_.log.warn("http: refused a connection: {} open already", http_.size());
+      socket.close(ec);
+      continue;
+    }
     socket.set_option(tcp::no_delay(true), ec);
     const std::uint64_t id = next_id_++;
     auto stream = std::make_shared<beast::tcp_stream>(std::move(socket));

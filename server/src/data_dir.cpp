@@ -14,9 +14,11 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
+#include <thread>
 
 namespace sph::server {
 namespace {
@@ -75,8 +77,12 @@ std::filesystem::path default_data_dir() {
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view content,
                            unsigned mode) {
+  // A temp name of this thread's own: the submit handler and a worker may both write a job's
+  // case.json at once, and a shared "case.json.tmp" had one rename pull the file from under
+  // the other's.
   auto tmp = path;
-  tmp += ".tmp";
+  tmp += ".tmp." + std::to_string(::getpid()) + "." +
+         std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()));
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, mode);
   if (fd < 0) throw os_error("cannot create " + tmp.string());
   ::fchmod(fd, mode);

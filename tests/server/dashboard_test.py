@@ -216,6 +216,23 @@ for _ in range(600):
     time.sleep(0.2)
 check(cli.get(job)["state"] == "running", f"{job} is not running")
 
+# ---- the WebSocket speaks the same JSON-RPC, and bad input gets errors, not a dead server ----
+s, status, rest = ws_upgrade("sph.jsonrpc, bearer." + token)
+check(status == 101, f"an authorised WebSocket upgrade answered {status}")
+ws_send(s, {"jsonrpc": "2.0", "id": 7, "method": "job.get", "params": {"job_id": "job-99"}})
+ws_send(s, {"jsonrpc": "2.0", "id": 8, "method": "job.subscribe", "params": {"after_seq": -1}})
+ws_send(s, "not an object")
+msgs = ws_messages(s, rest, 3, 10)
+check([m.get("id") for m in msgs] == [7, 8, None], f"WebSocket replies {msgs}")
+check(msgs[0]["error"]["code"] == 1002 and msgs[1]["error"]["code"] == -32602
+      and msgs[2]["error"]["code"] == -32600, f"WebSocket errors {msgs}")
+s.close()
+s, status, rest = ws_upgrade("sph.jsonrpc, bearer." + token)
+ws_send(s, {"jsonrpc": "2.0", "id": 1, "method": "x", "params": {"pad": "x" * 60000}})
+s.close()  # (a frame below the limit: answered, then the peer leaves mid-reply)
+status, _ = http("/api/server", token)
+check(status == 200 and p.poll() is None, "sphd stopped answering after a WebSocket went away")
+
 # ---- 64 WebSockets subscribed at once, the pages still served ----
 sockets = []
 for i in range(64):

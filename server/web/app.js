@@ -438,6 +438,7 @@ function submitPage(main) {
   const key = el("input", { type: "text", "data-testid": "idempotency-key" });
   const error = el("p", { class: "error", "data-testid": "submit-error" });
   const path = el("code", { "data-testid": "error-path" });
+  const pathLine = el("p", { class: "hint", hidden: true }, "In the case at JSON Pointer ", path);
   const button = el("button", { type: "submit", "data-testid": "submit" }, "Submit");
   file.addEventListener("change", async () => {
     if (file.files.length) text.value = await file.files[0].text();
@@ -447,11 +448,12 @@ function submitPage(main) {
     el("div", { class: "row" },
       el("label", {}, "Priority ", priority),
       el("label", {}, "Idempotency key ", key), button),
-    error, el("p", {}, path));
+    error, pathLine);
   form.addEventListener("submit", async (ev) => {
     ev.preventDefault();
     error.textContent = "";
     path.textContent = "";
+    pathLine.hidden = true;
     let c;
     try { c = JSON.parse(text.value); } catch (e) {
       error.textContent = `the case is not JSON: ${e.message}`;
@@ -468,7 +470,10 @@ function submitPage(main) {
       go("/jobs/" + r.job_id);
     } catch (e) {
       error.textContent = e.message;
-      if (e.data && e.data.path !== undefined) path.textContent = e.data.path;
+      if (e.data && e.data.path !== undefined) {
+        path.textContent = e.data.path;
+        pathLine.hidden = false;
+      }
     }
   });
   main.append(el("h1", {}, "Submit a case"), form);

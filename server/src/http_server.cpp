@@ -14,7 +14,8 @@
 namespace sph::server {
 namespace {
 
-constexpr auto kKeepAlive = std::chrono::seconds(60);  // an idle HTTP connection is closed after
+constexpr auto kKeepAlive = std::chrono::seconds(60);   // an idle HTTP connection is closed after
+constexpr auto kWriteTime = std::chrono::seconds(300);  // to send one reply (a snapshot)
 constexpr std::string_view kSubprotocol = "sph.jsonrpc";
 constexpr std::string_view kBearerProtocol = "bearer.";
 constexpr std::string_view kCsp =
@@ -139,6 +140,7 @@ asio::awaitable<void> HttpServer::serve(std::shared_ptr<beast::tcp_stream> strea
       }
       Response res = respond(req);
       const bool keep = res.keep_alive() && !stopped_;
+      stream->expires_after(kWriteTime);
       co_await http::async_write(*stream, res, asio::use_awaitable);
       if (!keep) break;
     }

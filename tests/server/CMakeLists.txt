@@ -21,6 +21,13 @@ sph_add_test(sphd_tests LABELS service
 target_compile_definitions(sphd_tests PRIVATE SPHD_PATH="$<TARGET_FILE:sphd>")
 add_dependencies(sphd_tests sphd)
 
+# The dashboard's HTTP and WebSocket door with a Beast client (the browser test is below).
+find_package(Boost 1.74 REQUIRED)
+sph_add_test(http_tests LABELS service
+  SOURCES http_test.cpp
+  LIBS sph_service_test_support Boost::headers
+  TIMEOUT 300)
+
 # The Python tests use Debian's python3, whose packages (python3-selenium, python3-pytest) they
 # need, rather than whatever python3 comes first on PATH.
 find_program(SPH_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)

@@ -349,7 +349,8 @@ class Client:
         (a network error, a daemon restart) is reconnected, backing off up to 2 s between
         tries, and the stream resumed after the last seq yielded; ConnectionLost after
         ``give_up_after`` seconds without a server. The generator ends after the job's final
-        state event (succeeded, failed or cancelled), the last of its stream.
+        state event (succeeded, failed or cancelled), the last of its stream. RemoteError
+        1002 or 1005 when there is no such job or it was deleted.
         """
         last = after_seq
         conn: _Connection | None = None

@@ -10,6 +10,7 @@ add_library(sph_protocol
   src/json_parse.cpp
   src/jsonrpc.cpp
   src/line_framer.cpp
+  src/metrics_messages.cpp
   src/rpc_error.cpp
   src/session_messages.cpp
   src/snapshot_messages.cpp

@@ -11,18 +11,20 @@ add_library(sph_server
   src/handlers.cpp
   src/job_id.cpp
   src/job_runner.cpp
+  src/metrics.cpp
   src/scheduler.cpp
   src/server.cpp
   src/session.cpp
   src/sha256.cpp
   src/sqlite.cpp
   src/store.cpp
+  src/tls.cpp
 )
 add_library(sph::server ALIAS sph_server)
 target_include_directories(sph_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sph_server
   PUBLIC sph_protocol sph_solver spdlog::spdlog nlohmann_json::nlohmann_json
-  PRIVATE sph_warnings Boost::headers SQLite::SQLite3 OpenSSL::Crypto OpenMP::OpenMP_CXX
+  PRIVATE sph_warnings Boost::headers SQLite::SQLite3 OpenSSL::SSL OpenSSL::Crypto OpenMP::OpenMP_CXX
           Threads::Threads fmt::fmt)
 
 add_executable(sphd apps/sphd.cpp)

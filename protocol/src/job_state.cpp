@@ -6,12 +6,13 @@
 namespace sph::protocol {
 namespace {
 
-constexpr std::array<std::pair<JobState, std::string_view>, 5> kNames = {{
+constexpr std::array<std::pair<JobState, std::string_view>, 6> kNames = {{
     {JobState::kQueued, "queued"},
     {JobState::kRunning, "running"},
     {JobState::kSucceeded, "succeeded"},
     {JobState::kFailed, "failed"},
     {JobState::kCancelled, "cancelled"},
+    {JobState::kDeleted, "deleted"},
 }};
 
 }  // namespace

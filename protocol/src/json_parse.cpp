@@ -53,6 +53,10 @@ nlohmann::json parse_json(std::string_view text, std::size_t max_depth) {
   } catch (const nlohmann::json::parse_error& e) {
     // nlohmann's message quotes the bytes it read, which may not be UTF-8; keep the position.
     throw RpcError(ErrorCode::kParseError, "not JSON (at byte " + std::to_string(e.byte) + ")");
+  } catch (const nlohmann::json::out_of_range&) {
+    // A number literal beyond double's range (1e999): valid JSON grammar, but not a value we
+    // can hold; the whole line is refused as unparseable rather than rounded to infinity.
+    throw RpcError(ErrorCode::kParseError, "not JSON: a number literal overflows a double");
   }
 }
 

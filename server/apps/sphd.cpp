@@ -1,7 +1,8 @@
 // sphd: the δ⁺-SPH simulation daemon, a durable job queue served as JSON-RPC 2.0 over NDJSON/TCP
 // (protocol/README.md).
 //   sphd --listen HOST:PORT --data DIR [--workers N] [--checkpoint-interval SECONDS]
-//        [--log-level L] [--token-file FILE] [--threads N] [...]
+//        [--log-level L] [--token-file FILE] [--threads N] [--tls] [--tls-cert F --tls-key F]
+//        [--insecure-listen] [...]
 // Exit status: 0 after a clean stop (SIGTERM, SIGINT), 1 on a runtime error, 2 on a bad command
 // line.
 #include <fmt/format.h>
@@ -63,6 +64,28 @@ int main(int argc, char** argv) {
                  "Seconds after which a connection with no request and no subscription is closed")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--hello-timeout", config.hello_timeout_s,
+                 "Seconds a new connection has to say hello, whatever it sends meanwhile")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-unauthenticated", config.max_unauthenticated,
+                 "Connections without hello at once; beyond, the oldest is closed")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-unauthenticated-per-address", config.max_unauthenticated_per_address,
+                 "Connections without hello from one address; beyond, its oldest is closed")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  std::string tls_cert, tls_key;
+  app.add_flag("--tls", config.tls, "Speak TLS on a loopback listener too (off loopback it is on)");
+  app.add_flag("--insecure-listen", config.insecure_listen,
+               "Allow plaintext on a listener off loopback (the token then crosses the network "
+               "in clear)");
+  app.add_option("--tls-cert", tls_cert,
+                 "PEM certificate chain for TLS (default: DIR/tls-cert.pem, self-signed at first "
+                 "start)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--tls-key", tls_key, "PEM private key of --tls-cert")->check(CLI::ExistingFile);
   app.add_option("--max-line-bytes", config.max_line_bytes, "Longest request line")
       ->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 30))
       ->capture_default_str();
@@ -87,6 +110,12 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   if (!token_file.empty()) config.token_file = token_file;
+  if (tls_cert.empty() != tls_key.empty()) {
+    fmt::print(stderr, "error: --tls-cert and --tls-key go together\n");
+    return kExitUsage;
+  }
+  config.tls_cert = tls_cert;
+  config.tls_key = tls_key;
   config.handle_signals = true;
   std::signal(SIGPIPE, SIG_IGN);
 

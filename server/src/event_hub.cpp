@@ -25,6 +25,7 @@ void EventHub::unsubscribe(std::uint64_t handle) {
 }
 
 void EventHub::publish(const StoredEvent& event) {
+  ++published_;
   std::lock_guard lock(mutex_);
   auto [first, last] = by_job_.equal_range(event.job_id);
   for (auto j = first; j != last; ++j) entries_.at(j->second).sink(event);

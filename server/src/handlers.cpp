@@ -71,6 +71,37 @@ json server_status(Service& s) {
   return to_json(st);
 }
 
+json server_metrics(Service& s) {
+  protocol::ServerMetrics m;
+  m.uptime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - s.started).count();
+  m.queue_length = s.store.count(JobState::kQueued);
+  m.running_jobs = static_cast<std::int64_t>(s.scheduler.running_jobs().size());
+  for (const auto& job : s.store.jobs()) {
+    if (!job.started_ms) continue;
+    m.attempts.total += 1 + job.resumes;
+    m.attempts.resumed += job.resumes;
+  }
+  m.connections = s.connection_states();
+  const Metrics& c = s.metrics;
+  m.connections.accepted = static_cast<std::int64_t>(c.accepted.load());
+  m.connections.refused = static_cast<std::int64_t>(c.refused.load());
+  m.connections.evicted = static_cast<std::int64_t>(c.evicted.load());
+  m.connections.hello_timeouts = static_cast<std::int64_t>(c.hello_timeouts.load());
+  m.events.published = static_cast<std::int64_t>(s.hub.published());
+  m.events.sent = static_cast<std::int64_t>(c.events_sent.load());
+  m.events.per_second = c.events_per_second();
+  m.bytes_sent = static_cast<std::int64_t>(c.bytes_sent.load());
+  return to_json(m);
+}
+
+// The job first submitted with `key`, if any (for a retried submit whose case is now refused).
+std::optional<JobRecord> job_of_key(Service& s, const std::string& key) {
+  for (auto& job : s.store.jobs()) {
+    if (job.idempotency_key == key) return std::move(job);
+  }
+  return std::nullopt;
+}
+
 json submit(Service& s, const json& params) {
   const auto p = protocol::SubmitParams::from_json(params);
   if (s.stopping.load()) throw RpcError(ErrorCode::kBusy, "the server is stopping");
@@ -79,9 +110,17 @@ json submit(Service& s, const json& params) {
     const sph::Case c = sph::Case::from_json(p.case_json);
     sph::make_scene(c);
     name = c.name;
-  } catch (const sph::CaseError& e) {
-    throw RpcError(ErrorCode::kInvalidCase, e.what(), {{"path", e.path()}});
   } catch (const std::exception& e) {
+    // The key decides before the case does: a key already used names its job, whatever
+    // case comes with it (a retry must not fail because the case file changed meanwhile).
+    if (p.idempotency_key) {
+      if (const auto job = job_of_key(s, *p.idempotency_key)) {
+        return to_json(protocol::SubmitResult{format_job_id(job->id), false});
+      }
+    }
+    if (const auto* c = dynamic_cast<const sph::CaseError*>(&e)) {
+      throw RpcError(ErrorCode::kInvalidCase, c->what(), {{"path", c->path()}});
+    }
     throw RpcError(ErrorCode::kInvalidCase, std::string("/: ") + e.what(), {{"path", "/"}});
   }
   auto r = s.store.submit(p.case_json, name, p.priority, p.idempotency_key,
@@ -139,6 +178,11 @@ json job_delete(Service& s, const json& params) {
   }
   if (!job || !s.store.remove(id))
     throw RpcError(ErrorCode::kGone, "job " + p.job_id + " was deleted");
+  // Its subscribers get a last, unstored event and their subscriptions end.
+  protocol::JobEvent last{p.job_id, job->latest_seq + 1, job->progress ? job->progress->t : 0.0,
+                          protocol::StateEvent{protocol::JobState::kDeleted, std::nullopt}};
+  s.hub.publish(StoredEvent{
+      id, last.seq, std::make_shared<const std::string>(event_line(to_json(last).dump())), true});
   std::error_code ec;
   std::filesystem::remove_all(job_dir(s.jobs_dir, id), ec);
   if (ec) s.log.warn("{}: deleted, but its folder stays: {}", p.job_id, ec.message());
@@ -225,6 +269,8 @@ json dispatch(Service& s, SessionState& session, const protocol::Request& r, Han
   static const std::map<std::string_view, Handler> kMethods = {
       {m::kServerStatus,
        [](Service& sv, SessionState&, const json&, Handled&) { return server_status(sv); }},
+      {m::kServerMetrics,
+       [](Service& sv, SessionState&, const json&, Handled&) { return server_metrics(sv); }},
       {m::kJobSubmit,
        [](Service& sv, SessionState&, const json& p, Handled&) { return submit(sv, p); }},
       {m::kJobGet,

@@ -18,8 +18,11 @@
 #include "sph/server/data_dir.hpp"
 #include "sph/server/event_hub.hpp"
 #include "sph/server/handlers.hpp"
+#include "sph/server/metrics.hpp"
 #include "sph/server/scheduler.hpp"
 #include "sph/server/store.hpp"
+#include "sph/server/tls.hpp"
+#include "stream.hpp"
 
 namespace sph::server {
 
@@ -29,6 +32,11 @@ struct Server::Impl {
 
   asio::awaitable<void> accept_loop();
   asio::awaitable<void> reject(tcp::socket socket);
+  asio::awaitable<void> sample_loop();
+  // Makes room for a new connection from `address`; false when every slot is authenticated.
+  bool make_room(const std::string& address);
+  protocol::ServerMetrics::Connections connection_states() const;
+  void setup_tls();
   void begin_shutdown(const char* why);
 
   ServerConfig config;
@@ -41,10 +49,13 @@ struct Server::Impl {
   std::optional<Service> service;
   std::atomic<bool> stopping{false};
   std::atomic<std::size_t> connections{0};
+  Metrics metrics;
+  std::optional<ssl::context> tls;  // set when the listener speaks TLS
 
   asio::io_context io{1};
   tcp::acceptor acceptor;
   asio::signal_set signals;
+  asio::steady_timer sampler{io};  // samples the event count for server.metrics
   std::optional<asio::executor_work_guard<asio::io_context::executor_type>> work;
   std::map<std::uint64_t, std::weak_ptr<Session>> sessions;  // io thread only
   std::uint64_t next_session = 1;
@@ -78,7 +89,8 @@ void Server::start() {
   m.scheduler.emplace(*m.store, m.hub, so, m.log);
   m.service.emplace(Service{m.config, *m.store, m.hub, *m.scheduler, m.token, m.dir->jobs(),
                             std::chrono::steady_clock::now(), [&m] { return m.connections.load(); },
-                            m.stopping, *m.log});
+                            m.stopping, *m.log, m.metrics, [&m] { return m.connection_states(); }});
+  m.setup_tls();
 
   const tcp::endpoint endpoint(asio::ip::make_address(c.host), c.port);
   m.acceptor.open(endpoint.protocol());
@@ -90,6 +102,7 @@ void Server::start() {
   m.scheduler->start();
   m.work.emplace(m.io.get_executor());
   asio::co_spawn(m.io, m.accept_loop(), asio::detached);
+  asio::co_spawn(m.io, m.sample_loop(), asio::detached);
   if (c.handle_signals) {
     m.signals.add(SIGTERM);
     m.signals.add(SIGINT);
@@ -100,8 +113,113 @@ void Server::start() {
   m.dir->write_endpoint(c.host, m.port);
   m.started = true;
   m.log->info(
-      "sphd listening on {}:{}, data in {}, {} worker(s) x {} thread(s), checkpoints every {} s",
-      c.host, m.port, c.data_dir.string(), so.workers, so.threads_per_job, c.checkpoint_interval_s);
+      "sphd listening on {}:{}{}, data in {}, {} worker(s) x {} thread(s), checkpoints every {} s",
+      c.host, m.port, m.tls ? " (TLS)" : "", c.data_dir.string(), so.workers, so.threads_per_job,
+      c.checkpoint_interval_s);
+}
+
+void Server::Impl::setup_tls() {
+  const auto fingerprint_file = dir->root() / "tls-fingerprint";
+  const bool loopback = is_loopback_host(config.host);
+  if (!config.tls && (loopback || config.insecure_listen)) {
+    // Clients of the local daemon look for this file to know that it speaks TLS.
+    std::error_code ec;
+    std::filesystem::remove(fingerprint_file, ec);
+    if (!loopback) {
+      log->warn(
+          "listening on {} without TLS (--insecure-listen): the token crosses the network "
+          "in clear",
+          config.host);
+    }
+    return;
+  }
+  if (config.tls_cert.empty() != config.tls_key.empty()) {
+    throw std::runtime_error("--tls-cert and --tls-key go together");
+  }
+  auto cert = config.tls_cert, key = config.tls_key;
+  if (cert.empty()) {
+    cert = dir->root() / "tls-cert.pem";
+    key = dir->root() / "tls-key.pem";
+    std::error_code ec;
+    if (!std::filesystem::exists(cert, ec) || !std::filesystem::exists(key, ec)) {
+      write_self_signed_certificate(cert, key, asio::ip::host_name());
+      log->info("made a self-signed TLS certificate: {}", cert.string());
+    }
+  }
+  tls.emplace(ssl::context::tls_server);
+  tls->set_options(ssl::context::default_workarounds | ssl::context::no_sslv2 |
+                   ssl::context::no_sslv3 | ssl::context::no_tlsv1 | ssl::context::no_tlsv1_1 |
+                   ssl::context::single_dh_use);
+  try {
+    tls->use_certificate_chain_file(cert.string());
+    tls->use_private_key_file(key.string(), ssl::context::pem);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("TLS: cannot load " + cert.string() + " and " + key.string() + ": " +
+                             e.what());
+  }
+  const std::string fingerprint = certificate_fingerprint(cert);
+  write_file_atomically(fingerprint_file, fingerprint + "\n", 0644);
+  log->info("TLS on; certificate SHA-256 fingerprint {}", fingerprint);
+}
+
+bool Server::Impl::make_room(const std::string& address) {
+  std::shared_ptr<Session> oldest, oldest_here;
+  std::size_t pending = 0, pending_here = 0, open = 0;
+  for (const auto& [id, weak] : sessions) {  // in id order: oldest first
+    const auto s = weak.lock();
+    if (!s || s->closing()) continue;
+    ++open;
+    if (s->authenticated()) continue;
+    ++pending;
+    if (!oldest) oldest = s;
+    if (s->address() == address) {
+      ++pending_here;
+      if (!oldest_here) oldest_here = s;
+    }
+  }
+  const auto evict = [this](const std::shared_ptr<Session>& s, const std::string& why) {
+    ++metrics.evicted;
+    s->evict(why + "; the oldest connection without hello makes room");
+  };
+  if (oldest_here && pending_here >= config.max_unauthenticated_per_address) {
+    evict(oldest_here,
+          fmt::format("{} connections without hello from {}", pending_here + 1, address));
+    return true;
+  }
+  if (oldest && pending >= config.max_unauthenticated) {
+    evict(oldest, fmt::format("{} connections without hello", pending + 1));
+    return true;
+  }
+  if (open < config.max_connections) return true;
+  if (!oldest) return false;
+  evict(oldest,
+        fmt::format("the server has its maximum of {} connections", config.max_connections));
+  return true;
+}
+
+protocol::ServerMetrics::Connections Server::Impl::connection_states() const {
+  protocol::ServerMetrics::Connections c;
+  for (const auto& [id, weak] : sessions) {
+    const auto s = weak.lock();
+    if (!s || s->closing()) continue;
+    if (!s->authenticated()) {
+      ++c.unauthenticated;
+    } else if (s->subscribed()) {
+      ++c.subscribed;
+    } else {
+      ++c.authenticated;
+    }
+  }
+  return c;
+}
+
+asio::awaitable<void> Server::Impl::sample_loop() {
+  while (!stopping.load()) {
+    metrics.sample_events(hub.published(), std::chrono::steady_clock::now());
+    sampler.expires_after(std::chrono::seconds(1));
+    boost::system::error_code ec;
+    co_await sampler.async_wait(asio::redirect_error(asio::use_awaitable, ec));
+  }
 }
 
 asio::awaitable<void> Server::Impl::accept_loop() {
@@ -117,12 +235,20 @@ asio::awaitable<void> Server::Impl::accept_loop() {
       co_await pause.async_wait(asio::redirect_error(asio::use_awaitable, ec));
       continue;
     }
-    if (sessions.size() >= config.max_connections || stopping.load()) {
+    ++metrics.accepted;
+    boost::system::error_code peer_ec;
+    const auto peer = socket.remote_endpoint(peer_ec);
+    const std::string address = peer_ec ? "?" : peer.address().to_string();
+    // Evicted sessions linger for a moment (their busy reply is flushed) but hold no slot, so
+    // the hard ceiling on sockets is twice the cap.
+    if (stopping.load() || sessions.size() >= 2 * config.max_connections || !make_room(address)) {
+      ++metrics.refused;
       asio::co_spawn(io, reject(std::move(socket)), asio::detached);
       continue;
     }
     const std::uint64_t id = next_session++;
-    auto session = std::make_shared<Session>(std::move(socket), id, *service, hub,
+    Stream stream = tls ? Stream(std::move(socket), *tls) : Stream(std::move(socket));
+    auto session = std::make_shared<Session>(std::move(stream), id, *service, hub, metrics,
                                              [this](std::uint64_t closed) {
                                                sessions.erase(closed);
                                                connections = sessions.size();
@@ -156,6 +282,7 @@ void Server::Impl::begin_shutdown(const char* why) {
   boost::system::error_code ec;
   acceptor.close(ec);
   signals.cancel(ec);
+  sampler.cancel();
   scheduler->request_stop();
   // Suspending the jobs takes up to a time step each; the io thread keeps delivering their
   // last events meanwhile, then the connections are closed.

@@ -27,23 +27,27 @@ std::string error_line(ErrorCode code, const std::string& message, nlohmann::jso
 
 }  // namespace
 
-Session::Session(tcp::socket socket, std::uint64_t id, Service& service, EventHub& hub,
+Session::Session(Stream stream, std::uint64_t id, Service& service, EventHub& hub, Metrics& metrics,
                  std::function<void(std::uint64_t)> on_closed)
-    : socket_(std::move(socket)),
+    : stream_(std::move(stream)),
       id_(id),
       service_(service),
       hub_(hub),
+      metrics_(metrics),
       on_closed_(std::move(on_closed)),
       framer_(service.config.max_line_bytes),
-      last_activity_(Clock::now()),
-      idle_timer_(socket_.get_executor()),
-      resume_timer_(socket_.get_executor()),
-      flush_timer_(socket_.get_executor()) {
+      opened_(Clock::now()),
+      last_activity_(opened_),
+      idle_timer_(stream_.get_executor()),
+      resume_timer_(stream_.get_executor()),
+      flush_timer_(stream_.get_executor()) {
   boost::system::error_code ec;
-  const auto remote = socket_.remote_endpoint(ec);
-  peer_ = ec ? "?" : fmt::format("{}:{}", remote.address().to_string(), remote.port());
-  socket_.set_option(tcp::no_delay(true), ec);
-  socket_.set_option(asio::socket_base::keep_alive(true), ec);
+  tcp::socket& socket = stream_.socket();
+  const auto remote = socket.remote_endpoint(ec);
+  address_ = ec ? "?" : remote.address().to_string();
+  peer_ = ec ? "?" : fmt::format("{}:{}", address_, remote.port());
+  socket.set_option(tcp::no_delay(true), ec);
+  socket.set_option(asio::socket_base::keep_alive(true), ec);
 }
 
 Session::~Session() {
@@ -51,20 +55,18 @@ Session::~Session() {
 }
 
 void Session::start() {
-  service_.log.debug("conn {}: opened from {}", id_, peer_);
+  service_.log.debug("conn {}: opened from {}{}", id_, peer_, stream_.is_tls() ? " (TLS)" : "");
   auto self = shared_from_this();
   asio::co_spawn(
-      socket_.get_executor(), [self] { return self->read_loop(); }, asio::detached);
+      stream_.get_executor(), [self] { return self->read_loop(); }, asio::detached);
   asio::co_spawn(
-      socket_.get_executor(), [self] { return self->idle_loop(); }, asio::detached);
+      stream_.get_executor(), [self] { return self->idle_loop(); }, asio::detached);
 }
 
 void Session::close() {
   if (closed_) return;
   closed_ = true;
-  boost::system::error_code ec;
-  socket_.shutdown(tcp::socket::shutdown_both, ec);
-  socket_.close(ec);
+  stream_.close();
   idle_timer_.cancel();
   resume_timer_.cancel();
   flush_timer_.cancel();
@@ -82,12 +84,20 @@ void Session::shut_down() {
   if (closed_ || closing_) return;
   auto self = shared_from_this();
   asio::co_spawn(
-      socket_.get_executor(), [self] { return self->close_gracefully(false); }, asio::detached);
+      stream_.get_executor(), [self] { return self->close_gracefully(false); }, asio::detached);
+}
+
+void Session::evict(const std::string& why) {
+  if (closed_ || closing_) return;
+  service_.log.debug("conn {}: {}; closing", id_, why);
+  send(error_line(ErrorCode::kBusy, why));
+  shut_down();
 }
 
 asio::awaitable<void> Session::read_loop() {
   auto self = shared_from_this();
   try {
+    co_await stream_.handshake();
     while (!closed_ && !closing_) {
       while (outbox_bytes_ > kReadPauseBytes && !closed_) {
         resume_timer_.expires_at(Clock::time_point::max());
@@ -95,15 +105,13 @@ asio::awaitable<void> Session::read_loop() {
         co_await resume_timer_.async_wait(asio::redirect_error(asio::use_awaitable, ec));
       }
       if (closed_) break;
-      const std::size_t n =
-          co_await socket_.async_read_some(asio::buffer(buffer_), asio::use_awaitable);
+      const std::size_t n = co_await stream_.read_some(asio::buffer(buffer_));
       if (closing_) break;
       framer_.feed(std::string_view(buffer_.data(), n));
       bool close_after = false;
       while (!closed_ && !close_after) {
         auto line = framer_.next_line();
         if (!line) break;
-        last_activity_ = Clock::now();
         handle_line(*line);
         close_after = closing_requested_;
       }
@@ -121,8 +129,12 @@ asio::awaitable<void> Session::read_loop() {
         co_return;
       }
     }
-  } catch (const std::exception&) {
-    // The peer closed or reset the connection, or close() cancelled the read.
+  } catch (const std::exception& e) {
+    // The peer closed or reset the connection, close() cancelled the read, or the TLS
+    // handshake failed (a plaintext client on a TLS port).
+    if (!closed_ && stream_.is_tls() && !state_.authenticated) {
+      service_.log.debug("conn {}: TLS: {}", id_, e.what());
+    }
   }
   if (!closing_) close();
 }
@@ -135,12 +147,13 @@ asio::awaitable<void> Session::write_loop() {
       std::vector<asio::const_buffer> buffers;
       buffers.reserve(n);
       for (std::size_t i = 0; i < n; ++i) buffers.push_back(asio::buffer(outbox_[i]));
-      co_await asio::async_write(socket_, buffers, asio::use_awaitable);
+      co_await stream_.write(buffers);
       for (std::size_t i = 0; i < n && !outbox_.empty(); ++i) {
+        metrics_.bytes_sent += outbox_.front().size();
         outbox_bytes_ -= outbox_.front().size();
         outbox_.pop_front();
       }
-      last_activity_ = Clock::now();
+      if (state_.authenticated) last_activity_ = Clock::now();  // a long reply is not idleness
       after_write();
     }
   } catch (const std::exception&) {
@@ -152,13 +165,29 @@ asio::awaitable<void> Session::write_loop() {
 
 asio::awaitable<void> Session::idle_loop() {
   auto self = shared_from_this();
-  const auto timeout = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(service_.config.idle_timeout_s));
+  const auto seconds = [](double s) {
+    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+  };
+  const auto timeout = seconds(service_.config.idle_timeout_s);
+  // Before hello: a fixed deadline from the connection's start, which nothing it sends moves.
+  const double hello_s = std::min(service_.config.hello_timeout_s, service_.config.idle_timeout_s);
+  const auto hello_deadline = opened_ + seconds(hello_s);
   while (!closed_ && !closing_) {
-    idle_timer_.expires_at(last_activity_ + timeout);
+    const auto deadline = state_.authenticated ? last_activity_ + timeout : hello_deadline;
+    idle_timer_.expires_at(deadline);
     boost::system::error_code ec;
     co_await idle_timer_.async_wait(asio::redirect_error(asio::use_awaitable, ec));
     if (closed_ || closing_) break;
+    if (!state_.authenticated) {
+      if (Clock::now() < hello_deadline) continue;
+      ++metrics_.hello_timeouts;
+      service_.log.debug("conn {}: no hello within {} s; closing", id_, hello_s);
+      send(error_line(
+          ErrorCode::kBusy,
+          fmt::format("no successful hello within {} s; closing the connection", hello_s)));
+      co_await close_gracefully(false);
+      break;
+    }
     if (Clock::now() < last_activity_ + timeout) continue;
     if (!subscriptions_.empty()) {
       last_activity_ = Clock::now();  // a subscriber waits for events on purpose
@@ -183,8 +212,7 @@ asio::awaitable<void> Session::close_gracefully(bool drain_input) {
     co_await flush_timer_.async_wait(asio::redirect_error(asio::use_awaitable, ec));
   }
   if (closed_) co_return;
-  boost::system::error_code ec;
-  socket_.shutdown(tcp::socket::shutdown_send, ec);
+  stream_.shutdown_send();
   if (drain_input) {
     // Read and drop until the peer closes or the deadline passes: closing with unread input
     // would reset the connection and could destroy our error reply in flight.
@@ -192,10 +220,10 @@ asio::awaitable<void> Session::close_gracefully(bool drain_input) {
     idle_timer_.async_wait([self](const boost::system::error_code& e) {
       if (!e) self->close();
     });
-    while (!closed_) {
-      co_await socket_.async_read_some(asio::buffer(buffer_),
-                                       asio::redirect_error(asio::use_awaitable, ec));
-      if (ec) break;
+    try {
+      while (!closed_) co_await stream_.read_some(asio::buffer(buffer_));
+    } catch (const std::exception&) {
+      // The peer closed, or the deadline's close() cancelled the read.
     }
   }
   close();
@@ -215,7 +243,7 @@ void Session::send(std::string line) {
     writing_ = true;
     auto self = shared_from_this();
     asio::co_spawn(
-        socket_.get_executor(), [self] { return self->write_loop(); }, asio::detached);
+        stream_.get_executor(), [self] { return self->write_loop(); }, asio::detached);
   }
 }
 
@@ -239,6 +267,9 @@ void Session::handle_line(const std::string& line) {
     return;
   }
   Handled h = handle_request(service_, state_, request);
+  // Only a request of an authenticated connection (hello included) counts as activity: lines
+  // that do not decode, or requests before hello, never keep a connection open.
+  if (state_.authenticated) last_activity_ = Clock::now();
   if (h.reply) send(protocol::encode(*h.reply));
   const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   service_.log.debug("conn {}: {} -> {} ({:.2f} ms)", id_, request.method,
@@ -256,7 +287,7 @@ void Session::subscribe(std::int64_t job_id, std::int64_t after_seq) {
   // Registered before the store is read: an event committed from now on reaches on_event(),
   // one committed before is read by pump(); seqs sort out the overlap.
   std::weak_ptr<Session> weak = weak_from_this();
-  auto executor = socket_.get_executor();
+  auto executor = stream_.get_executor();
   const std::uint64_t handle = hub_.subscribe(job_id, [weak, executor](const StoredEvent& e) {
     asio::post(executor, [weak, e] {
       if (auto s = weak.lock()) s->on_event(e);
@@ -280,9 +311,18 @@ void Session::on_event(const StoredEvent& e) {
   const auto it = subscriptions_.find(e.job_id);
   if (it == subscriptions_.end()) return;
   Subscription& sub = it->second;
+  if (e.ends_stream) {
+    // The job was deleted: its stored events are gone, so what was not sent yet cannot be;
+    // the final event says so and the subscription ends.
+    send(*e.line);
+    ++metrics_.events_sent;
+    unsubscribe(e.job_id);
+    return;
+  }
   if (e.seq <= sub.last_sent) return;
   if (!sub.behind && e.seq == sub.last_sent + 1 && outbox_bytes_ < kPumpHighWater) {
     send(*e.line);
+    ++metrics_.events_sent;
     sub.last_sent = e.seq;
     return;
   }
@@ -302,6 +342,7 @@ void Session::pump(std::int64_t job_id) {
         send(*e.line);
         sub.last_sent = e.seq;
       }
+      metrics_.events_sent += events.size();
       if (static_cast<std::int64_t>(events.size()) < kPageEvents) sub.behind = false;
     }
   } catch (const std::exception& e) {

@@ -1,6 +1,8 @@
-// One client connection. It owns its socket and an outgoing queue with one write in flight;
-// reads complete lines through a bounded LineFramer, hands each to handle_request() and queues
-// the reply. Subscriptions are fed from the store in seq order (stored events first, then
+// One client connection. It owns its stream (TCP, or TLS over it) and an outgoing queue with one
+// write in flight; reads complete lines through a bounded LineFramer, hands each to
+// handle_request() and queues the reply. Until a successful hello the connection has a fixed
+// deadline (--hello-timeout) that no line extends; after it, only requests reset the idle
+// timer. Subscriptions are fed from the store in seq order (stored events first, then
 // live ones published by the EventHub), so a subscriber sees no gap and no duplicate, and a
 // slow reader is paged rather than buffered without bound. Everything runs on the io thread.
 #pragma once
@@ -18,12 +20,14 @@
 #include "sph/protocol/line_framer.hpp"
 #include "sph/server/event_hub.hpp"
 #include "sph/server/handlers.hpp"
+#include "sph/server/metrics.hpp"
+#include "stream.hpp"
 
 namespace sph::server {
 
 class Session : public std::enable_shared_from_this<Session> {
  public:
-  Session(tcp::socket socket, std::uint64_t id, Service& service, EventHub& hub,
+  Session(Stream stream, std::uint64_t id, Service& service, EventHub& hub, Metrics& metrics,
           std::function<void(std::uint64_t)> on_closed);
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
@@ -32,7 +36,15 @@ class Session : public std::enable_shared_from_this<Session> {
   void start();
   // Sends what is queued (for a moment at most), then closes.
   void shut_down();
+  // Sends `1008 busy` with `why`, then closes (an unauthenticated connection made way for a
+  // newer one).
+  void evict(const std::string& why);
   std::uint64_t id() const { return id_; }
+  // The peer's IP address, without the port.
+  const std::string& address() const { return address_; }
+  bool authenticated() const { return state_.authenticated; }
+  bool subscribed() const { return !subscriptions_.empty(); }
+  bool closing() const { return closed_ || closing_; }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -59,11 +71,13 @@ class Session : public std::enable_shared_from_this<Session> {
   void pump(std::int64_t job_id);
   void close();
 
-  tcp::socket socket_;
+  Stream stream_;
   std::uint64_t id_;
   Service& service_;
   EventHub& hub_;
+  Metrics& metrics_;
   std::function<void(std::uint64_t)> on_closed_;
+  std::string address_;
   std::string peer_;
 
   protocol::LineFramer framer_;
@@ -77,7 +91,8 @@ class Session : public std::enable_shared_from_this<Session> {
   bool closing_requested_ = false;  // a handler asked to close once its reply is sent
   bool closing_ = false;  // a graceful close is under way: nothing more is read or handled
   bool closed_ = false;
-  Clock::time_point last_activity_;
+  Clock::time_point opened_;
+  Clock::time_point last_activity_;  // of the last request after hello
   asio::steady_timer idle_timer_;
   asio::steady_timer resume_timer_;  // wakes the reader paused on a full outbox
   asio::steady_timer flush_timer_;   // wakes close_gracefully() when the outbox empties

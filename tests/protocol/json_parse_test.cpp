@@ -44,5 +44,11 @@ TEST(JsonParse, ReportsGarbageAsParseError) {
   EXPECT_EQ(code_of("", 64), ErrorCode::kParseError);
 }
 
+TEST(JsonParse, ReportsAnOverflowingNumberAsParseError) {
+  EXPECT_EQ(code_of(R"({"x":1e999})", 64), ErrorCode::kParseError);
+  EXPECT_EQ(code_of(R"({"x":-1e999})", 64), ErrorCode::kParseError);
+  EXPECT_NO_THROW(parse_json(R"({"x":1e300})", 64));
+}
+
 }  // namespace
 }  // namespace sph::protocol

@@ -20,3 +20,8 @@ sph_add_test(sphd_tests LABELS service
   TIMEOUT 300)
 target_compile_definitions(sphd_tests PRIVATE SPHD_PATH="$<TARGET_FILE:sphd>")
 add_dependencies(sphd_tests sphd)
+
+sph_add_test(connection_tests LABELS service
+  SOURCES connections_test.cpp
+  LIBS sph_service_test_support
+  TIMEOUT 300)

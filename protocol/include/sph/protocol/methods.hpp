@@ -7,6 +7,7 @@ namespace sph::protocol::method {
 
 inline constexpr std::string_view kHello = "hello";
 inline constexpr std::string_view kServerStatus = "server.status";
+inline constexpr std::string_view kServerMetrics = "server.metrics";
 inline constexpr std::string_view kJobSubmit = "job.submit";
 inline constexpr std::string_view kJobGet = "job.get";
 inline constexpr std::string_view kJobList = "job.list";

@@ -27,6 +27,19 @@ struct ServerConfig {
   std::size_t max_depth = protocol::kDefaultMaxDepth;
   double idle_timeout_s = 300.0;  // a connection without requests or subscriptions is closed
   std::size_t max_connections = 256;
+  // Before a successful hello a connection has this long, whatever it sends; at most this many
+  // such connections at once, and this many from one address: past either cap the oldest
+  // unauthenticated one is closed to make room, so silent sockets never lock a client out.
+  double hello_timeout_s = 10.0;
+  std::size_t max_unauthenticated = 64;
+  std::size_t max_unauthenticated_per_address = 16;
+  // TLS: any listener off loopback speaks it unless `insecure_listen`; `tls` forces it on
+  // loopback too. Without `tls_cert`/`tls_key`, DIR/tls-cert.pem and DIR/tls-key.pem are
+  // made (self-signed) at first start.
+  bool tls = false;
+  bool insecure_listen = false;
+  std::filesystem::path tls_cert;
+  std::filesystem::path tls_key;
   std::int64_t max_queued_jobs = 1000;
   std::size_t max_subscriptions = 256;  // per connection
   // A connection whose unsent replies pass this is closed (it sends without reading).

@@ -3,6 +3,7 @@
 // under the hub's lock, and must only hand the event on (a session posts it to its own thread).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -21,6 +22,8 @@ class EventHub {
   void unsubscribe(std::uint64_t handle);
   void publish(const StoredEvent& event);
   std::size_t subscriptions() const;
+  // Events published since the hub was made.
+  std::uint64_t published() const { return published_.load(); }
 
  private:
   struct Entry {
@@ -31,6 +34,7 @@ class EventHub {
   std::uint64_t next_ = 1;
   std::map<std::uint64_t, Entry> entries_;
   std::multimap<std::int64_t, std::uint64_t> by_job_;
+  std::atomic<std::uint64_t> published_{0};
 };
 
 }  // namespace sph::server

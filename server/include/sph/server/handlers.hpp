@@ -13,8 +13,10 @@
 #include <string>
 
 #include "sph/protocol/jsonrpc.hpp"
+#include "sph/protocol/metrics_messages.hpp"
 #include "sph/server/config.hpp"
 #include "sph/server/event_hub.hpp"
+#include "sph/server/metrics.hpp"
 #include "sph/server/scheduler.hpp"
 #include "sph/server/store.hpp"
 
@@ -34,6 +36,9 @@ struct Service {
   std::function<std::size_t()> connections;
   const std::atomic<bool>& stopping;
   spdlog::logger& log;
+  const Metrics& metrics;
+  // Open connections by state; the counters of `metrics` are filled in by server.metrics.
+  std::function<protocol::ServerMetrics::Connections()> connection_states;
 };
 
 // Per connection, kept by its session.

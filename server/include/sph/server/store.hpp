@@ -48,6 +48,8 @@ struct StoredEvent {
   std::int64_t job_id = 0;
   std::int64_t seq = 0;
   std::shared_ptr<const std::string> line;
+  // The last event of its stream, never stored (`state: deleted`): subscriptions end with it.
+  bool ends_stream = false;
 };
 
 struct SnapshotRow {

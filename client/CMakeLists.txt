@@ -2,6 +2,7 @@
 # streams and downloads; sph_client_tools: what sphctl draws and writes: the live view,
 # validation suites, reports), then the sphctl command line. Links the protocol only, never the
 # server or the solver.
+find_package(Boost 1.74 REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
@@ -21,7 +22,7 @@ add_library(sph::client ALIAS sph_client)
 target_include_directories(sph_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sph_client
   PUBLIC sph_protocol sph_json_paths nlohmann_json::nlohmann_json
-  PRIVATE sph_warnings OpenSSL::Crypto)
+  PRIVATE sph_warnings Boost::headers OpenSSL::SSL OpenSSL::Crypto)
 
 add_library(sph_client_tools
   src/live_view.cpp

@@ -22,6 +22,10 @@ Server and token, in this order: --server / --token, the environment (SPH_SERVER
 SPH_TOKEN), the local daemon's files DIR/endpoint and DIR/token, where DIR is sphd's default data
 folder ($XDG_DATA_HOME/sph, else ~/.local/share/sph).
 
+TLS: always to a remote address, to a loopback one with --tls, and to the local daemon when it
+speaks TLS. The server is verified by --tls-fingerprint (SPH_TLS_FINGERPRINT), else --tls-ca
+(SPH_TLS_CA), else the local daemon's DIR/tls-fingerprint, else the system's CAs.
+
 Output: results on stdout, notes and errors on stderr; with --json, stdout holds JSON only
 (one document, or one event per line for watch).
 
@@ -44,6 +48,12 @@ int main(int argc, char** argv) {
   app.fallthrough();  // global options after the subcommand too
   app.add_option("--server", ctx.options.server, "HOST:PORT of sphd (else SPH_SERVER, else local)");
   app.add_option("--token", ctx.options.token, "The server's token (else SPH_TOKEN, else local)");
+  app.add_flag("--tls", ctx.options.tls, "TLS also to a loopback address (remote ones always)");
+  app.add_option("--tls-fingerprint", ctx.options.tls_fingerprint,
+                 "Pin the server's certificate: its SHA-256 (else SPH_TLS_FINGERPRINT, else the "
+                 "local DIR/tls-fingerprint)");
+  app.add_option("--tls-ca", ctx.options.tls_ca,
+                 "PEM CA bundle to verify the server with (else SPH_TLS_CA, else the system's)");
   app.add_flag("--json", ctx.options.json, "Machine output on stdout: JSON (NDJSON for watch)");
   app.add_option("--timeout", ctx.options.timeout_s, "Seconds to wait for each reply")
       ->check(CLI::PositiveNumber)

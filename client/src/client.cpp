@@ -40,8 +40,7 @@ std::string random_key() {
 
 const protocol::HelloResult& Client::connect() {
   if (!connection_) {
-    connection_.emplace(
-        Connection::open(options_.target.endpoint(), options_.target.token, options_.timeouts));
+    connection_.emplace(open_connection(options_.target, options_.timeouts));
   }
   return connection_->server();
 }

@@ -17,8 +17,8 @@ Connection::Connection(TcpSocket socket, Endpoint endpoint, Timeouts timeouts)
     : socket_(std::move(socket)), endpoint_(std::move(endpoint)), timeouts_(timeouts) {}
 
 Connection Connection::open(const Endpoint& endpoint, const std::string& token,
-                            const Timeouts& timeouts) {
-  Connection c(TcpSocket::connect(endpoint, timeouts.connect), endpoint, timeouts);
+                            const Timeouts& timeouts, const TlsOptions& tls) {
+  Connection c(TcpSocket::connect(endpoint, timeouts.connect, tls), endpoint, timeouts);
   const auto result =
       c.call(protocol::method::kHello,
              to_json(protocol::HelloParams{token, protocol::kProtocolVersion}), timeouts.connect);
@@ -28,6 +28,11 @@ Connection Connection::open(const Endpoint& endpoint, const std::string& token,
     throw ProtocolError(std::string("hello: unexpected reply: ") + e.what());
   }
   return c;
+}
+
+Connection open_connection(const ServerTarget& target, const Timeouts& timeouts) {
+  const Endpoint e = target.endpoint();
+  return Connection::open(e, target.token, timeouts, target.tls_options(e));
 }
 
 std::optional<std::variant<protocol::Response, protocol::Notification>> Connection::read(

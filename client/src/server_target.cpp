@@ -25,8 +25,9 @@ std::string trim(std::string s) {
 }  // namespace
 
 Environment Environment::current() {
-  return Environment{getenv_nonempty("SPH_SERVER"), getenv_nonempty("SPH_TOKEN"),
-                     getenv_nonempty("XDG_DATA_HOME"), getenv_nonempty("HOME")};
+  return Environment{getenv_nonempty("SPH_SERVER"),          getenv_nonempty("SPH_TOKEN"),
+                     getenv_nonempty("XDG_DATA_HOME"),       getenv_nonempty("HOME"),
+                     getenv_nonempty("SPH_TLS_FINGERPRINT"), getenv_nonempty("SPH_TLS_CA")};
 }
 
 std::filesystem::path default_data_dir(const Environment& env) {
@@ -64,10 +65,40 @@ std::string ServerTarget::describe() const {
   return "the local sphd of " + std::get<std::filesystem::path>(address).parent_path().string();
 }
 
+TlsOptions ServerTarget::tls_options(const Endpoint& e) const {
+  TlsOptions o;
+  o.fingerprint = fingerprint;
+  o.ca_file = ca_file;
+  const auto local_pin = [](const std::filesystem::path& file) -> std::string {
+    std::error_code ec;
+    if (file.empty() || !std::filesystem::exists(file, ec)) return "";
+    return read_first_line(file);
+  };
+  if (const auto* file = std::get_if<std::filesystem::path>(&address)) {
+    const std::string pin = local_pin(file->parent_path() / "tls-fingerprint");
+    o.enabled = tls || !pin.empty();
+    if (o.fingerprint.empty() && o.ca_file.empty()) o.fingerprint = pin;
+    return o;
+  }
+  const bool loopback = e.host == "localhost" || e.host == "::1" || e.host.starts_with("127.");
+  o.enabled = tls || !loopback;
+  if (o.enabled && o.fingerprint.empty() && o.ca_file.empty() && !local_dir.empty()) {
+    o.fingerprint = local_pin(local_dir / "tls-fingerprint");
+  }
+  return o;
+}
+
 ServerTarget resolve_target(const std::optional<std::string>& server,
-                            const std::optional<std::string>& token, const Environment& env) {
+                            const std::optional<std::string>& token, const Environment& env,
+                            const TlsFlags& tls) {
   ServerTarget t;
   const auto dir = default_data_dir(env);
+  t.local_dir = dir;
+  const auto pin = tls.fingerprint ? tls.fingerprint : env.sph_tls_fingerprint;
+  if (pin && !pin->empty()) t.fingerprint = normalize_fingerprint(*pin);
+  const auto ca = tls.ca_file ? tls.ca_file : env.sph_tls_ca;
+  if (ca && !ca->empty()) t.ca_file = *ca;
+  t.tls = tls.force || !t.fingerprint.empty() || !t.ca_file.empty();
   if (server && !server->empty()) {
     t.address = parse_endpoint(*server);
   } else if (env.sph_server) {

@@ -23,8 +23,7 @@ Subscription::Subscription(ClientOptions options, std::string job_id, std::int64
       job_id_(std::move(job_id)),
       policy_(std::move(policy)),
       last_seq_(after_seq) {
-  connection_.emplace(
-      Connection::open(options_.target.endpoint(), options_.target.token, options_.timeouts));
+  connection_.emplace(open_connection(options_.target, options_.timeouts));
   subscribe();
 }
 
@@ -43,8 +42,7 @@ bool Subscription::reconnect(Clock::time_point deadline) {
                             seconds_text(policy_.give_up_after));
     }
     try {
-      connection_.emplace(
-          Connection::open(options_.target.endpoint(), options_.target.token, options_.timeouts));
+      connection_.emplace(open_connection(options_.target, options_.timeouts));
       subscribe();
       ++reconnections_;
       lost_since_.reset();

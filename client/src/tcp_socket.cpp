@@ -1,46 +1,52 @@
 #include "sph/client/tcp_socket.hpp"
 
-#include <fcntl.h>
-#include <netdb.h>
-#include <netinet/in.h>
-#include <netinet/tcp.h>
-#include <poll.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
-#include <memory>
+// <utility> first: Boost 1.74's Asio uses std::exchange without including it.
 #include <utility>
+
+#include <openssl/evp.h>
+#include <openssl/x509.h>
+#include <boost/asio/connect.hpp>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/read.hpp>
+#include <boost/asio/ssl.hpp>
+#include <boost/asio/write.hpp>
+
+#include <cstdio>
+#include <stdexcept>
 
 #include "sph/client/errors.hpp"
 
 namespace sph::client {
 namespace {
 
-int millis_until(Clock::time_point deadline) {
-  const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - Clock::now()).count();
-  if (left <= 0) return 0;
-  return left > 60'000 ? 60'000 : static_cast<int>(left);
-}
+namespace asio = boost::asio;
+namespace ssl = asio::ssl;
+using tcp = asio::ip::tcp;
+using boost::system::error_code;
 
-// Waits for `events` on `fd`; false when the deadline passed first.
-bool wait_for(int fd, short events, Clock::time_point deadline) {
-  for (;;) {
-    pollfd p{fd, events, 0};
-    const int timeout = millis_until(deadline);
-    const int rc = ::poll(&p, 1, timeout);
-    if (rc < 0 && errno == EINTR) continue;
-    if (rc < 0) throw ConnectionError(std::string("poll: ") + std::strerror(errno));
-    if (rc > 0) return true;
-    if (Clock::now() >= deadline) return false;
+std::string hex_of(const unsigned char* bytes, unsigned n) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string hex;
+  for (unsigned i = 0; i < n; ++i) {
+    hex += kHex[bytes[i] >> 4];
+    hex += kHex[bytes[i] & 15];
   }
+  return hex;
 }
 
-struct AddrInfoFree {
-  void operator()(addrinfo* a) const { ::freeaddrinfo(a); }
-};
+std::string fingerprint_of(X509* cert) {
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned n = 0;
+  if (cert == nullptr || X509_digest(cert, EVP_sha256(), md, &n) != 1) return "";
+  return hex_of(md, n);
+}
+
+bool is_ip_address(const std::string& host) {
+  error_code ec;
+  asio::ip::make_address(host, ec);
+  return !ec;
+}
 
 }  // namespace
 
@@ -50,102 +56,199 @@ std::string seconds_text(Seconds s) {
   return buf;
 }
 
-TcpSocket TcpSocket::connect(const Endpoint& endpoint, Seconds timeout) {
+std::string normalize_fingerprint(std::string_view text) {
+  std::string hex;
+  for (const char c : text) {
+    if (c == ':') continue;
+    if (c >= '0' && c <= '9') {
+      hex += c;
+    } else if ((c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F')) {
+      hex += static_cast<char>(c | 0x20);
+    } else {
+      throw std::invalid_argument("a TLS fingerprint is 64 hex digits (SHA-256), not \"" +
+                                  std::string(text) + "\"");
+    }
+  }
+  if (hex.size() != 64) {
+    throw std::invalid_argument("a TLS fingerprint is 64 hex digits (SHA-256); \"" +
+                                std::string(text) + "\" has " + std::to_string(hex.size()));
+  }
+  return hex;
+}
+
+struct TcpSocket::Impl {
+  asio::io_context io{1};
+  tcp::socket socket{io};
+  std::optional<ssl::context> context;
+  std::unique_ptr<ssl::stream<tcp::socket&>> tls;
+  std::string seen_fingerprint;  // of the server's certificate, for messages
+
+  // Runs the io_context until `done` is set or `deadline` passes; then cancels what is still
+  // pending and runs its handlers, which see operation_aborted (unless they completed first).
+  // False when the deadline passed first.
+  bool run_until(const bool& done, Clock::time_point deadline) {
+    io.restart();
+    io.poll();
+    while (!done && Clock::now() < deadline) {
+      if (io.run_one_until(deadline) == 0 && io.stopped()) break;
+    }
+    if (done) return true;
+    error_code ec;
+    socket.cancel(ec);
+    io.restart();
+    io.run();
+    return false;
+  }
+
+  template <typename F>
+  void with_stream(F&& f) {
+    if (tls) {
+      f(*tls);
+    } else {
+      f(socket);
+    }
+  }
+};
+
+TcpSocket::TcpSocket(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+TcpSocket::TcpSocket(TcpSocket&& other) noexcept = default;
+TcpSocket& TcpSocket::operator=(TcpSocket&& other) noexcept = default;
+TcpSocket::~TcpSocket() = default;
+
+TcpSocket TcpSocket::connect(const Endpoint& endpoint, Seconds timeout, const TlsOptions& tls) {
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(timeout);
   const std::string where = to_string(endpoint);
-  addrinfo hints{};
-  hints.ai_family = AF_UNSPEC;
-  hints.ai_socktype = SOCK_STREAM;
-  addrinfo* found = nullptr;
-  const std::string port = std::to_string(endpoint.port);
-  const int gai = ::getaddrinfo(endpoint.host.c_str(), port.c_str(), &hints, &found);
-  if (gai != 0) {
-    throw ConnectionError("cannot resolve " + endpoint.host + ": " + ::gai_strerror(gai));
+  auto impl = std::make_unique<Impl>();
+  error_code ec;
+  tcp::resolver resolver(impl->io);
+  const auto addresses = resolver.resolve(endpoint.host, std::to_string(endpoint.port), ec);
+  if (ec) throw ConnectionError("cannot resolve " + endpoint.host + ": " + ec.message());
+
+  bool done = false;
+  asio::async_connect(impl->socket, addresses, [&](const error_code& e, const tcp::endpoint&) {
+    ec = e;
+    done = true;
+  });
+  impl->run_until(done, deadline);
+  if (ec == asio::error::operation_aborted) {
+    throw TimeoutError("cannot connect to " + where + ": timed out after " + seconds_text(timeout));
   }
-  std::unique_ptr<addrinfo, AddrInfoFree> list(found);
-  std::string why = "no address";
-  for (const addrinfo* a = list.get(); a != nullptr; a = a->ai_next) {
-    const int fd =
-        ::socket(a->ai_family, a->ai_socktype | SOCK_CLOEXEC | SOCK_NONBLOCK, a->ai_protocol);
-    if (fd < 0) {
-      why = std::strerror(errno);
-      continue;
+  if (ec) throw ConnectionError("cannot connect to " + where + ": " + ec.message());
+  impl->socket.set_option(tcp::no_delay(true), ec);
+  if (!tls.enabled) return TcpSocket(std::move(impl));
+
+  auto& context = impl->context.emplace(ssl::context::tls_client);
+  context.set_options(ssl::context::default_workarounds | ssl::context::no_sslv2 |
+                      ssl::context::no_sslv3 | ssl::context::no_tlsv1 | ssl::context::no_tlsv1_1);
+  context.set_verify_mode(ssl::verify_peer);
+  std::string pinned;
+  if (!tls.fingerprint.empty()) {
+    try {
+      pinned = normalize_fingerprint(tls.fingerprint);
+    } catch (const std::invalid_argument& e) {
+      throw ConnectionError(e.what());
     }
-    TcpSocket s(fd);
-    if (::connect(fd, a->ai_addr, a->ai_addrlen) != 0) {
-      if (errno != EINPROGRESS) {
-        why = std::strerror(errno);
-        continue;
+    // The pin replaces the CA check: the server's own certificate must be this one.
+    context.set_verify_callback(
+        [&seen = impl->seen_fingerprint, pinned](bool, ssl::verify_context& vc) {
+          X509_STORE_CTX* store = vc.native_handle();
+          if (X509_STORE_CTX_get_error_depth(store) > 0) return true;
+          seen = fingerprint_of(X509_STORE_CTX_get_current_cert(store));
+          return seen == pinned;
+        });
+  } else {
+    try {
+      if (tls.ca_file.empty()) {
+        context.set_default_verify_paths();
+      } else {
+        context.load_verify_file(tls.ca_file.string());
       }
-      if (!wait_for(fd, POLLOUT, deadline)) {
-        throw TimeoutError("cannot connect to " + where + ": timed out after " +
-                           seconds_text(timeout));
-      }
-      int err = 0;
-      socklen_t len = sizeof err;
-      ::getsockopt(fd, SOL_SOCKET, SO_ERROR, &err, &len);
-      if (err != 0) {
-        why = std::strerror(err);
-        continue;
-      }
+    } catch (const std::exception& e) {
+      throw ConnectionError("TLS: cannot load the CA bundle " + tls.ca_file.string() + ": " +
+                            e.what());
     }
-    int one = 1;
-    ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
-    return s;
+    context.set_verify_callback(ssl::host_name_verification(endpoint.host));
   }
-  throw ConnectionError("cannot connect to " + where + ": " + why);
+  impl->tls = std::make_unique<ssl::stream<tcp::socket&>>(impl->socket, context);
+  if (!is_ip_address(endpoint.host)) {
+    SSL_set_tlsext_host_name(impl->tls->native_handle(), endpoint.host.c_str());
+  }
+  done = false;
+  impl->tls->async_handshake(ssl::stream_base::client, [&](const error_code& e) {
+    ec = e;
+    done = true;
+  });
+  impl->run_until(done, deadline);
+  if (ec == asio::error::operation_aborted) {
+    throw TimeoutError("TLS handshake with " + where + ": timed out after " +
+                       seconds_text(timeout));
+  }
+  if (ec) {
+    if (!pinned.empty() && !impl->seen_fingerprint.empty() && impl->seen_fingerprint != pinned) {
+      throw ConnectionError("TLS: the certificate of " + where + " has SHA-256 fingerprint " +
+                            impl->seen_fingerprint + ", not the pinned " + pinned +
+                            "; refusing it");
+    }
+    throw ConnectionError(
+        "TLS handshake with " + where + " failed: " + ec.message() +
+        (pinned.empty() ? " (pass the server's fingerprint with --tls-fingerprint, or its CA "
+                          "with --tls-ca)"
+                        : ""));
+  }
+  return TcpSocket(std::move(impl));
 }
 
-TcpSocket::TcpSocket(TcpSocket&& other) noexcept : fd_(std::exchange(other.fd_, -1)) {}
-
-TcpSocket& TcpSocket::operator=(TcpSocket&& other) noexcept {
-  if (this != &other) {
-    close();
-    fd_ = std::exchange(other.fd_, -1);
-  }
-  return *this;
+bool TcpSocket::is_open() const {
+  return impl_ && impl_->socket.is_open();
 }
 
-TcpSocket::~TcpSocket() {
-  close();
+bool TcpSocket::is_tls() const {
+  return impl_ && impl_->tls;
 }
 
 void TcpSocket::close() {
-  if (fd_ >= 0) ::close(fd_);
-  fd_ = -1;
+  if (!impl_) return;
+  error_code ec;
+  impl_->socket.close(ec);
 }
 
 void TcpSocket::send_all(std::string_view bytes, Clock::time_point deadline) {
-  if (fd_ < 0) throw ConnectionError("not connected");
-  while (!bytes.empty()) {
-    const ssize_t n = ::send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL);
-    if (n >= 0) {
-      bytes.remove_prefix(static_cast<std::size_t>(n));
-      continue;
-    }
-    if (errno == EINTR) continue;
-    if (errno != EAGAIN && errno != EWOULDBLOCK) {
-      throw ConnectionError(std::string("connection lost: ") + std::strerror(errno));
-    }
-    if (!wait_for(fd_, POLLOUT, deadline)) throw TimeoutError("timed out sending to the server");
-  }
+  if (!is_open()) throw ConnectionError("not connected");
+  bool done = false;
+  error_code ec;
+  impl_->with_stream([&](auto& stream) {
+    asio::async_write(stream, asio::buffer(bytes.data(), bytes.size()),
+                      [&](const error_code& e, std::size_t) {
+                        ec = e;
+                        done = true;
+                      });
+  });
+  impl_->run_until(done, deadline);
+  if (ec == asio::error::operation_aborted) throw TimeoutError("timed out sending to the server");
+  if (ec) throw ConnectionError("connection lost: " + ec.message());
 }
 
 std::optional<std::string> TcpSocket::receive_some(Clock::time_point deadline, std::size_t max) {
-  if (fd_ < 0) throw ConnectionError("not connected");
+  if (!is_open()) throw ConnectionError("not connected");
   std::string buffer(max, '\0');
-  for (;;) {
-    const ssize_t n = ::recv(fd_, buffer.data(), buffer.size(), 0);
-    if (n >= 0) {
-      buffer.resize(static_cast<std::size_t>(n));
-      return buffer;
-    }
-    if (errno == EINTR) continue;
-    if (errno != EAGAIN && errno != EWOULDBLOCK) {
-      throw ConnectionError(std::string("connection lost: ") + std::strerror(errno));
-    }
-    if (!wait_for(fd_, POLLIN, deadline)) return std::nullopt;
-  }
+  bool done = false;
+  error_code ec;
+  std::size_t n = 0;
+  impl_->with_stream([&](auto& stream) {
+    stream.async_read_some(asio::buffer(buffer), [&](const error_code& e, std::size_t got) {
+      ec = e;
+      n = got;
+      done = true;
+    });
+  });
+  impl_->run_until(done, deadline);
+  if (ec == asio::error::operation_aborted) return std::nullopt;
+  // sphd ends a TLS stream with a TCP FIN and no close_notify: every message is a whole line,
+  // so a truncated stream is just the end.
+  if (ec == asio::error::eof || ec == ssl::error::stream_truncated) return std::string();
+  if (ec) throw ConnectionError("connection lost: " + ec.message());
+  buffer.resize(n);
+  return buffer;
 }
 
 }  // namespace sph::client

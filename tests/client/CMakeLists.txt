@@ -15,7 +15,7 @@ sph_add_test(client_solver_agreement_tests LABELS unit
   TIMEOUT 60)
 
 sph_add_test(client_service_tests LABELS service
-  SOURCES client_library_test.cpp sphctl_test.cpp processes.cpp service_fixtures.cpp
+  SOURCES client_library_test.cpp sphctl_test.cpp tls_test.cpp processes.cpp service_fixtures.cpp
   LIBS sph_client sph_client_tools
   TIMEOUT 300)
 target_compile_definitions(client_service_tests PRIVATE SPHD_PATH="$<TARGET_FILE:sphd>"

@@ -41,7 +41,12 @@ client::ClientOptions Context::client_options() const {
   try {
     o.target = client::resolve_target(
         options.server.empty() ? std::nullopt : std::optional<std::string>(options.server),
-        options.token.empty() ? std::nullopt : std::optional<std::string>(options.token), env_);
+        options.token.empty() ? std::nullopt : std::optional<std::string>(options.token), env_,
+        client::TlsFlags{
+            options.tls,
+            options.tls_fingerprint.empty() ? std::nullopt
+                                            : std::optional<std::string>(options.tls_fingerprint),
+            options.tls_ca.empty() ? std::nullopt : std::optional<std::string>(options.tls_ca)});
   } catch (const std::invalid_argument& e) {
     throw CliError(kExitUsage, e.what());
   }

@@ -13,8 +13,11 @@
 namespace sph::ctl {
 
 struct GlobalOptions {
-  std::string server;  // empty: SPH_SERVER, else the local daemon's endpoint file
-  std::string token;   // empty: SPH_TOKEN, else the local daemon's token file
+  std::string server;           // empty: SPH_SERVER, else the local daemon's endpoint file
+  std::string token;            // empty: SPH_TOKEN, else the local daemon's token file
+  bool tls = false;             // TLS also to a loopback address
+  std::string tls_fingerprint;  // empty: SPH_TLS_FINGERPRINT, else the local tls-fingerprint
+  std::string tls_ca;           // empty: SPH_TLS_CA, else the system's CAs
   bool json = false;
   double timeout_s = 30.0;  // per request
   double connect_timeout_s = 5.0;

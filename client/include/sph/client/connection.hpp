@@ -11,6 +11,7 @@
 #include <string_view>
 
 #include "sph/client/endpoint.hpp"
+#include "sph/client/server_target.hpp"
 #include "sph/client/tcp_socket.hpp"
 #include "sph/protocol/jsonrpc.hpp"
 #include "sph/protocol/line_framer.hpp"
@@ -19,7 +20,7 @@
 namespace sph::client {
 
 struct Timeouts {
-  Seconds connect{5.0};  // TCP connect and hello
+  Seconds connect{5.0};  // TCP connect, TLS handshake and hello
   Seconds call{30.0};    // one request's reply
   bool operator==(const Timeouts&) const = default;
 };
@@ -29,7 +30,7 @@ class Connection {
   // Connects and says hello with `token`. Throws ConnectionError when the server cannot be
   // reached, RemoteError when it refuses (1001 wrong token, 1009 protocol version).
   static Connection open(const Endpoint& endpoint, const std::string& token,
-                         const Timeouts& timeouts);
+                         const Timeouts& timeouts, const TlsOptions& tls = TlsOptions{});
 
   // Sends a request and waits for its reply: the result, or RemoteError with the server's error.
   // ConnectionError when the connection breaks, TimeoutError after `timeout`.
@@ -59,5 +60,8 @@ class Connection {
   std::int64_t next_id_ = 1;
   protocol::HelloResult hello_;
 };
+
+// Connection::open to the target's endpoint now, with its token and its TLS settings.
+Connection open_connection(const ServerTarget& target, const Timeouts& timeouts);
 
 }  // namespace sph::client

@@ -1,0 +1,133 @@
+// TLS between the client and sphd, over loopback with `sphd --tls` (CI cannot listen off
+// loopback; there TLS is the default): the right fingerprint connects, a wrong one is refused,
+// the certificate verifies as a CA bundle, the local daemon's fingerprint is found in its
+// folder, plaintext to the TLS port gets no JSON-RPC answer, and sphctl does the same.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "processes.hpp"
+#include "service_fixtures.hpp"
+#include "sph/client/client.hpp"
+#include "sph/client/errors.hpp"
+#include "sph/client/tcp_socket.hpp"
+
+namespace sph::test {
+namespace {
+
+std::string fingerprint_of(const Sphd& sphd) {
+  return client::read_first_line(sphd.data() / "tls-fingerprint");
+}
+
+client::ClientOptions tls_options_for(const Sphd& sphd) {
+  client::ClientOptions o;
+  o.target.address = client::Endpoint{"127.0.0.1", sphd.port()};
+  o.target.token = sphd.token();
+  o.target.tls = true;
+  return o;
+}
+
+TEST(Tls, TheRightFingerprintConnectsAndAWrongOneIsRefused) {
+  TempDir dir;
+  Sphd sphd(dir.path() / "data", {"--tls"});
+  const std::string pin = fingerprint_of(sphd);
+  EXPECT_EQ(client::normalize_fingerprint(pin), pin);
+
+  auto right = tls_options_for(sphd);
+  right.target.fingerprint = pin;
+  client::Client c(right);
+  EXPECT_EQ(c.connect().server, "sphd");
+  EXPECT_EQ(c.server_status().server, "sphd");
+
+  auto wrong = tls_options_for(sphd);
+  wrong.target.fingerprint = std::string(64, '0');
+  try {
+    client::Client(wrong).connect();
+    FAIL() << "a certificate that is not the pinned one was accepted";
+  } catch (const client::ConnectionError& e) {
+    EXPECT_NE(std::string(e.what()).find(pin), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("refusing"), std::string::npos) << e.what();
+  }
+
+  // Without a pin, the system's CAs do not know a self-signed certificate.
+  EXPECT_THROW(client::Client(tls_options_for(sphd)).connect(), client::ConnectionError);
+}
+
+TEST(Tls, TheCertificateVerifiesAsACaBundleAndTheLocalFingerprintIsFound) {
+  TempDir dir;
+  Sphd sphd(dir.path() / "data", {"--tls"});
+  auto by_ca = tls_options_for(sphd);
+  by_ca.target.ca_file = sphd.data() / "tls-cert.pem";
+  EXPECT_EQ(client::Client(by_ca).connect().server, "sphd");
+
+  // The local daemon, found through its endpoint file: TLS because its folder holds
+  // tls-fingerprint, and pinned to it.
+  client::ClientOptions local;
+  local.target.address = sphd.data() / "endpoint";
+  local.target.token = sphd.token();
+  const auto o = local.target.tls_options(local.target.endpoint());
+  EXPECT_TRUE(o.enabled);
+  EXPECT_EQ(o.fingerprint, fingerprint_of(sphd));
+  EXPECT_EQ(client::Client(local).server_status().server, "sphd");
+
+  // An explicit address falls back to the local daemon's fingerprint.
+  client::Environment env;
+  env.xdg_data_home = dir.path().string();
+  std::filesystem::rename(sphd.data() / "tls-fingerprint", dir.path() / "fp");
+  std::filesystem::create_directories(dir.path() / "sph");
+  std::filesystem::copy_file(dir.path() / "fp", dir.path() / "sph" / "tls-fingerprint");
+  client::TlsFlags flags;
+  flags.force = true;
+  auto t = client::resolve_target(sphd.endpoint(), sphd.token(), env, flags);
+  EXPECT_EQ(t.tls_options(t.endpoint()).fingerprint, client::read_first_line(dir.path() / "fp"));
+  client::ClientOptions explicit_target;
+  explicit_target.target = t;
+  EXPECT_EQ(client::Client(explicit_target).server_status().server, "sphd");
+}
+
+TEST(Tls, PlaintextToATlsPortGetsNoJsonRpcAnswer) {
+  TempDir dir;
+  Sphd sphd(dir.path() / "data", {"--tls"});
+  auto plain =
+      client::TcpSocket::connect(client::Endpoint{"127.0.0.1", sphd.port()}, client::Seconds(5));
+  EXPECT_FALSE(plain.is_tls());
+  plain.send_all(nlohmann::json{{"jsonrpc", "2.0"},
+                                {"id", 1},
+                                {"method", "hello"},
+                                {"params", {{"token", sphd.token()}, {"protocol", 1}}}}
+                         .dump() +
+                     "\n",
+                 client::Clock::now() + std::chrono::seconds(5));
+  std::string got;
+  const auto deadline = client::Clock::now() + std::chrono::seconds(5);
+  try {
+    while (client::Clock::now() < deadline) {
+      auto bytes = plain.receive_some(deadline);
+      if (!bytes || bytes->empty()) break;
+      got += *bytes;
+    }
+  } catch (const client::ConnectionError&) {
+    // reset by the server: no answer either
+  }
+  EXPECT_EQ(got.find("\"result\""), std::string::npos) << got;
+  EXPECT_EQ(got.find("jsonrpc"), std::string::npos) << got;
+}
+
+TEST(Tls, SphctlPinsTheFingerprint) {
+  TempDir dir;
+  Sphd sphd(dir.path() / "data", {"--tls"});
+  const std::string pin = fingerprint_of(sphd);
+  const auto ok = sphctl({"--json", "--tls", "--tls-fingerprint", pin, "server"}, env_of(sphd));
+  EXPECT_EQ(ok.rc, 0) << ok.err;
+  EXPECT_NE(ok.out.find("sphd"), std::string::npos) << ok.out;
+  auto env = env_of(sphd);
+  env["SPH_TLS_FINGERPRINT"] = std::string(64, 'a');
+  const auto refused = sphctl({"--tls", "server"}, env);
+  EXPECT_EQ(refused.rc, 3) << refused.out << refused.err;
+  EXPECT_NE(refused.err.find("fingerprint"), std::string::npos) << refused.err;
+  const auto malformed = sphctl({"--tls-fingerprint", "xyz", "server"}, env_of(sphd));
+  EXPECT_NE(malformed.rc, 0);
+}
+
+}  // namespace
+}  // namespace sph::test

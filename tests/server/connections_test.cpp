@@ -158,14 +158,26 @@ TEST(Protocol, AReusedIdempotencyKeyAnswersWithItsJobWhateverTheCase) {
       c->result("job.submit", {{"case", small_case()}, {"idempotency_key", "run-7"}});
   json invalid = small_case();
   invalid["dx"] = -1;
-  const json again = c->result("job.submit", {{"case", invalid}, {"idempotency_key", "run-7"}});
+  const json again = c->result(
+      "job.submit", {{"case", invalid}, {"idempotency_key", "run-7"}, {"priority", 5}});
   EXPECT_EQ(again["job_id"], first["job_id"]);
   EXPECT_FALSE(again["created"].get<bool>());
+  EXPECT_EQ(c->result("job.get", {{"job_id", first["job_id"]}})["priority"], 0)
+      << "a reused key changes nothing";
   // A new key with an invalid case is refused as before, and queues nothing.
   const auto refused = c->call("job.submit", {{"case", invalid}, {"idempotency_key", "run-8"}});
   EXPECT_EQ(error_code(refused), 1004);
   EXPECT_EQ(refused.error->data["path"], "/dx");
   EXPECT_EQ(c->result("job.list")["jobs"].size(), 1u);
+
+  // Deleting the job frees its key.
+  const std::string id = first["job_id"];
+  wait_for_job(*c, id, [](const json& j) { return j["state"] == "succeeded"; });
+  c->result("job.delete", {{"job_id", id}});
+  const json fresh =
+      c->result("job.submit", {{"case", small_case()}, {"idempotency_key", "run-7"}});
+  EXPECT_TRUE(fresh["created"].get<bool>());
+  EXPECT_NE(fresh["job_id"], id);
 }
 
 TEST(Metrics, CountsJobsAttemptsEventsBytesAndConnections) {

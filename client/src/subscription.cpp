@@ -93,7 +93,10 @@ std::optional<StreamEvent> Subscription::next(Seconds timeout) {
       }
       if (event.job_id != job_id_) continue;
       if (event.seq <= last_seq_) continue;  // already handed out
-      if (event.seq != last_seq_ + 1) {
+      // A deleted job's last event follows whatever was sent: the rest is gone with the job.
+      const auto* state = std::get_if<protocol::StateEvent>(&event.body);
+      const bool deleted = state && state->state == protocol::JobState::kDeleted;
+      if (event.seq != last_seq_ + 1 && !deleted) {
         subscribe();  // a gap: ask again from the last seq handed out
         continue;
       }

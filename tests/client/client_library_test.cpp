@@ -193,5 +193,29 @@ TEST(ClientLibrary, ASubscriptionGivesUpWhenTheServerStaysAway) {
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20));
 }
 
+TEST(ClientLibrary, ASubscriptionEndsWithStateDeletedWhenItsJobIsDeleted) {
+  TempDir dir;
+  Sphd sphd(dir.path() / "data");
+  client::Client c(options_for(sphd));
+  protocol::SubmitParams p;
+  p.case_json = small_case();
+  const std::string job = c.submit(p).job_id;
+  client::Subscription events(options_for(sphd), job);
+  std::optional<protocol::JobState> last;
+  while (!last || !protocol::is_final(*last)) {
+    auto e = events.next(client::Seconds(60));
+    ASSERT_TRUE(e) << "no event within 60 s";
+    if (const auto* st = std::get_if<protocol::StateEvent>(&e->event.body)) last = st->state;
+  }
+  EXPECT_EQ(last, protocol::JobState::kSucceeded);
+  c.remove(job);
+  auto e = events.next(client::Seconds(10));
+  ASSERT_TRUE(e);
+  const auto* st = std::get_if<protocol::StateEvent>(&e->event.body);
+  ASSERT_NE(st, nullptr);
+  EXPECT_EQ(st->state, protocol::JobState::kDeleted);
+  EXPECT_EQ(e->event.job_id, job);
+}
+
 }  // namespace
 }  // namespace sph::test

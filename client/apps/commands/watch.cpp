@@ -93,6 +93,10 @@ int watch_job(const Context& ctx, const std::string& job_id, bool quiet) {
     }
   }
   if (view.state() == protocol::JobState::kSucceeded) return kExitOk;
+  if (view.state() == protocol::JobState::kDeleted) {
+    ctx.warn(job_id + " was deleted");
+    return kExitNotFound;
+  }
   if (!ctx.json() && !live && view.error()) ctx.note(job_id + " failed: " + *view.error());
   return kExitFailed;
 }

@@ -90,6 +90,10 @@ void Session::shut_down() {
 void Session::evict(const std::string& why) {
   if (closed_ || closing_) return;
   service_.log.debug("conn {}: {}; closing", id_, why);
+  if (!ready_) {  // mid TLS handshake: no channel to say why on
+    close();
+    return;
+  }
   send(error_line(ErrorCode::kBusy, why));
   shut_down();
 }
@@ -98,6 +102,7 @@ asio::awaitable<void> Session::read_loop() {
   auto self = shared_from_this();
   try {
     co_await stream_.handshake();
+    ready_ = true;
     while (!closed_ && !closing_) {
       while (outbox_bytes_ > kReadPauseBytes && !closed_) {
         resume_timer_.expires_at(Clock::time_point::max());
@@ -182,6 +187,10 @@ asio::awaitable<void> Session::idle_loop() {
       if (Clock::now() < hello_deadline) continue;
       ++metrics_.hello_timeouts;
       service_.log.debug("conn {}: no hello within {} s; closing", id_, hello_s);
+      if (!ready_) {  // the TLS handshake never finished
+        close();
+        break;
+      }
       send(error_line(
           ErrorCode::kBusy,
           fmt::format("no successful hello within {} s; closing the connection", hello_s)));

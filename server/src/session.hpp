@@ -91,6 +91,7 @@ class Session : public std::enable_shared_from_this<Session> {
   bool closing_requested_ = false;  // a handler asked to close once its reply is sent
   bool closing_ = false;  // a graceful close is under way: nothing more is read or handled
   bool closed_ = false;
+  bool ready_ = false;  // the TLS handshake is done (at once for plain TCP): replies may go out
   Clock::time_point opened_;
   Clock::time_point last_activity_;  // of the last request after hello
   asio::steady_timer idle_timer_;

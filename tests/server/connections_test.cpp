@@ -112,6 +112,29 @@ TEST(Connections, GarbageDoesNotExtendTheHelloDeadline) {
   EXPECT_EQ(authenticated.result("server.status")["server"], "sphd");
 }
 
+TEST(Connections, ATlsListenerClosesAStalledHandshakeAndAnswersNoPlaintext) {
+  TempDir dir;
+  auto config = test_config(dir.path());
+  config.tls = true;
+  config.hello_timeout_s = 0.5;
+  LiveServer server(config);
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "tls-fingerprint"));
+  RpcClient stalled("127.0.0.1", server.port());  // never starts the handshake
+  RpcClient plaintext("127.0.0.1", server.port());
+  plaintext.send_raw(R"({"jsonrpc":"2.0","id":1,"method":"hello","params":{"token":")" +
+                     server.token() + R"(","protocol":1}})" + "\n");
+  bool answered = false;
+  try {
+    answered = plaintext.read(Seconds(5)).has_value();
+  } catch (const std::exception&) {
+    // not a line of JSON-RPC (a TLS alert), or nothing at all
+  }
+  EXPECT_FALSE(answered);
+  const auto t0 = Clock::now();
+  EXPECT_TRUE(stalled.closed_within(Seconds(5)));
+  EXPECT_LT(seconds_since(t0), 3.0);
+}
+
 TEST(Protocol, AnOverflowingNumberIsAParseErrorAndTheConnectionSurvives) {
   TempDir dir;
   LiveServer server(test_config(dir.path()));
@@ -158,8 +181,8 @@ TEST(Protocol, AReusedIdempotencyKeyAnswersWithItsJobWhateverTheCase) {
       c->result("job.submit", {{"case", small_case()}, {"idempotency_key", "run-7"}});
   json invalid = small_case();
   invalid["dx"] = -1;
-  const json again = c->result(
-      "job.submit", {{"case", invalid}, {"idempotency_key", "run-7"}, {"priority", 5}});
+  const json again =
+      c->result("job.submit", {{"case", invalid}, {"idempotency_key", "run-7"}, {"priority", 5}});
   EXPECT_EQ(again["job_id"], first["job_id"]);
   EXPECT_FALSE(again["created"].get<bool>());
   EXPECT_EQ(c->result("job.get", {{"job_id", first["job_id"]}})["priority"], 0)

@@ -82,8 +82,8 @@ int main(int argc, char** argv) {
                "Allow plaintext on a listener off loopback (the token then crosses the network "
                "in clear)");
   app.add_option("--tls-cert", tls_cert,
-                 "PEM certificate chain for TLS (default: DIR/tls-cert.pem, self-signed at first "
-                 "start)")
+                 "PEM certificate chain for TLS, which it turns on (default: DIR/tls-cert.pem, "
+                 "self-signed at first start)")
       ->check(CLI::ExistingFile);
   app.add_option("--tls-key", tls_key, "PEM private key of --tls-cert")->check(CLI::ExistingFile);
   app.add_option("--max-line-bytes", config.max_line_bytes, "Longest request line")

@@ -121,7 +121,8 @@ void Server::start() {
 void Server::Impl::setup_tls() {
   const auto fingerprint_file = dir->root() / "tls-fingerprint";
   const bool loopback = is_loopback_host(config.host);
-  if (!config.tls && (loopback || config.insecure_listen)) {
+  // A certificate given is TLS asked for.
+  if (!config.tls && config.tls_cert.empty() && (loopback || config.insecure_listen)) {
     // Clients of the local daemon look for this file to know that it speaks TLS.
     std::error_code ec;
     std::filesystem::remove(fingerprint_file, ec);

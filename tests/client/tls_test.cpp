@@ -85,6 +85,28 @@ TEST(Tls, TheCertificateVerifiesAsACaBundleAndTheLocalFingerprintIsFound) {
   EXPECT_EQ(client::Client(explicit_target).server_status().server, "sphd");
 }
 
+TEST(Tls, AGivenCertificateIsServedAndKeepsItsFingerprintAcrossRestarts) {
+  TempDir dir;
+  std::string pin;
+  {
+    Sphd first(dir.path() / "first", {"--tls"});
+    pin = fingerprint_of(first);
+  }
+  {
+    Sphd again(dir.path() / "first", {"--tls"});
+    EXPECT_EQ(fingerprint_of(again), pin) << "the self-signed certificate is made once";
+  }
+  // --tls-cert turns TLS on by itself, also on loopback.
+  const auto cert = (dir.path() / "first" / "tls-cert.pem").string();
+  const auto key = (dir.path() / "first" / "tls-key.pem").string();
+  Sphd other(dir.path() / "other", {"--tls-cert", cert, "--tls-key", key});
+  EXPECT_EQ(fingerprint_of(other), pin);
+  EXPECT_FALSE(std::filesystem::exists(other.data() / "tls-cert.pem"));
+  auto o = tls_options_for(other);
+  o.target.fingerprint = pin;
+  EXPECT_EQ(client::Client(o).server_status().server, "sphd");
+}
+
 TEST(Tls, PlaintextToATlsPortGetsNoJsonRpcAnswer) {
   TempDir dir;
   Sphd sphd(dir.path() / "data", {"--tls"});

@@ -74,6 +74,10 @@ protocol::ServerStatus Client::server_status() {
   return read_result<protocol::ServerStatus>(m::kServerStatus, call(m::kServerStatus));
 }
 
+protocol::ServerMetrics Client::server_metrics() {
+  return read_result<protocol::ServerMetrics>(m::kServerMetrics, call(m::kServerMetrics));
+}
+
 protocol::SubmitResult Client::submit(protocol::SubmitParams params) {
   if (!params.idempotency_key) params.idempotency_key = random_key();
   return read_result<protocol::SubmitResult>(m::kJobSubmit, call(m::kJobSubmit, to_json(params)));

@@ -123,6 +123,12 @@ TEST(Sphctl, EveryCommandWithItsJsonOutput) {
   r = sphctl({"--server", sphd.endpoint(), "--token", sphd.token(), "server"}, {});
   EXPECT_EQ(r.rc, 0) << "--server and --token instead of the environment: " << r.err;
   EXPECT_NE(r.out.find("sphd 0.1.0"), std::string::npos) << r.out;
+  r = sphctl({"server", "--metrics", "--json"}, env);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(json_of(r)["connections"]["authenticated"], 1) << "sphctl's own connection";
+  EXPECT_GT(json_of(r)["events"]["published"].get<int>(), 0);
+  r = sphctl({"server", "--metrics"}, env);
+  EXPECT_NE(r.out.find("connections: 1 authenticated"), std::string::npos) << r.out;
 
   // watch a finished job: its whole stream, then exit 0.
   r = sphctl({"watch", a, "--json"}, env);

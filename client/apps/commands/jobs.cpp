@@ -1,5 +1,6 @@
 // sphctl submit, list, status, cancel, delete and server: one request each (submit may then
 // follow its job with watch_job).
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -10,6 +11,7 @@
 #include "sph/client/text_plot.hpp"
 #include "sph/json_paths.hpp"
 #include "sph/protocol/methods.hpp"
+#include "sph/protocol/metrics_messages.hpp"
 
 namespace sph::ctl {
 namespace {
@@ -35,6 +37,13 @@ nlohmann::json read_case(const std::string& file, const std::vector<std::string>
     }
   }
   return c;
+}
+
+// "12.5": an event rate for a person.
+std::string fmt_rate(double per_second) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", per_second);
+  return buf;
 }
 
 std::string or_dash(const std::optional<std::string>& s) {
@@ -254,9 +263,35 @@ Command add_delete(CLI::App& app, Context& ctx) {
 }
 
 Command add_server(CLI::App& app, Context& ctx) {
-  auto* sub = app.add_subcommand("server", "Show the server's status");
-  return {sub, [&ctx] {
+  auto* sub = app.add_subcommand("server", "Show the server's status (or, --metrics, its load)");
+  auto metrics = std::make_shared<bool>(false);
+  sub->add_flag("--metrics", *metrics,
+                "Queue, attempts, connections by state, events and bytes sent (server.metrics)");
+  return {sub, [&ctx, metrics] {
             auto client = ctx.client();
+            if (*metrics) {
+              const json result = client.call(m::kServerMetrics);
+              if (ctx.json()) {
+                ctx.emit(result);
+                return kExitOk;
+              }
+              const auto s = protocol::ServerMetrics::from_json(result);
+              const auto& c = s.connections;
+              ctx.say("queued " + std::to_string(s.queue_length) + ", running " +
+                      std::to_string(s.running_jobs) + ", attempts " +
+                      std::to_string(s.attempts.total) + " (" + std::to_string(s.attempts.resumed) +
+                      " resumed)");
+              ctx.say("connections: " + std::to_string(c.authenticated) + " authenticated, " +
+                      std::to_string(c.subscribed) + " subscribed, " +
+                      std::to_string(c.unauthenticated) + " without hello; " +
+                      std::to_string(c.accepted) + " accepted, " + std::to_string(c.refused) +
+                      " refused, " + std::to_string(c.evicted) + " evicted, " +
+                      std::to_string(c.hello_timeouts) + " hello timeouts");
+              ctx.say("events: " + std::to_string(s.events.published) + " published (" +
+                      fmt_rate(s.events.per_second) + "/s), " + std::to_string(s.events.sent) +
+                      " sent; " + std::to_string(s.bytes_sent) + " bytes sent");
+              return kExitOk;
+            }
             const json result = client.call(m::kServerStatus);
             if (ctx.json()) {
               ctx.emit(result);

@@ -14,6 +14,7 @@
 #include "sph/client/server_target.hpp"
 #include "sph/protocol/event_messages.hpp"
 #include "sph/protocol/job_messages.hpp"
+#include "sph/protocol/metrics_messages.hpp"
 #include "sph/protocol/session_messages.hpp"
 #include "sph/protocol/snapshot_messages.hpp"
 
@@ -35,6 +36,7 @@ class Client {
   nlohmann::json call(std::string_view method, nlohmann::json params = nlohmann::json::object());
 
   protocol::ServerStatus server_status();
+  protocol::ServerMetrics server_metrics();
   // Adds a random idempotency key when `params` has none.
   protocol::SubmitResult submit(protocol::SubmitParams params);
   protocol::JobInfo job(const std::string& job_id);

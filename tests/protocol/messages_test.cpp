@@ -4,6 +4,7 @@
 
 #include "sph/protocol/event_messages.hpp"
 #include "sph/protocol/job_messages.hpp"
+#include "sph/protocol/metrics_messages.hpp"
 #include "sph/protocol/rpc_error.hpp"
 #include "sph/protocol/session_messages.hpp"
 #include "sph/protocol/snapshot_messages.hpp"
@@ -138,6 +139,24 @@ TEST(Messages, ResultsIgnoreMembersANewerServerAdds) {
   json r = to_json(HelloResult{"sphd", "9.9", 1});
   r["features"] = {"more"};
   EXPECT_EQ(HelloResult::from_json(r), (HelloResult{"sphd", "9.9", 1}));
+}
+
+TEST(Messages, ServerMetricsRoundTripAndStateDeletedIsFinal) {
+  ServerMetrics m;
+  m.uptime_s = 3.5;
+  m.queue_length = 2;
+  m.running_jobs = 1;
+  m.attempts = {4, 1};
+  m.connections = {15, 2, 1, 300, 3, 285, 7};
+  m.events = {154, 153, 49.9};
+  m.bytes_sent = 85036;
+  expect_round_trip(m);
+  EXPECT_EQ(to_json(m)["connections"]["evicted"], 285);
+  EXPECT_EQ(parse_job_state("deleted"), JobState::kDeleted);
+  EXPECT_TRUE(is_final(JobState::kDeleted));
+  const auto e = JobEvent::from_json(
+      json{{"job_id", "job-1"}, {"seq", 9}, {"kind", "state"}, {"t", 0.3}, {"state", "deleted"}});
+  EXPECT_EQ(std::get<StateEvent>(e.body).state, JobState::kDeleted);
 }
 
 }  // namespace

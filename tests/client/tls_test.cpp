@@ -4,6 +4,9 @@
 // folder, plaintext to the TLS port gets no JSON-RPC answer, and sphctl does the same.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "processes.hpp"
@@ -105,6 +108,57 @@ TEST(Tls, AGivenCertificateIsServedAndKeepsItsFingerprintAcrossRestarts) {
   auto o = tls_options_for(other);
   o.target.fingerprint = pin;
   EXPECT_EQ(client::Client(o).server_status().server, "sphd");
+}
+
+// sphd on every interface (reached here through 127.0.0.1); nullopt where this machine does
+// not let a test bind 0.0.0.0.
+std::optional<std::uint16_t> start_on_every_interface(std::optional<ChildProcess>& process,
+                                                      const std::filesystem::path& data,
+                                                      std::vector<std::string> extra) {
+  std::filesystem::create_directories(data);
+  std::vector<std::string> argv = {SPHD_PATH,     "--listen",  "0.0.0.0:0", "--data",
+                                   data.string(), "--threads", "1"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  process.emplace(argv, std::map<std::string, std::string>{}, data / "sphd.out", data / "sphd.err");
+  std::string text;
+  const bool up = eventually(
+      [&] {
+        std::ifstream in(data / "endpoint");
+        return in && std::getline(in, text) && !text.empty();
+      },
+      Seconds(30));
+  if (!up) return std::nullopt;
+  return static_cast<std::uint16_t>(std::stoi(text.substr(text.rfind(':') + 1)));
+}
+
+TEST(Tls, AListenerOffLoopbackSpeaksTlsUnlessInsecureListenIsGiven) {
+  TempDir dir;
+  std::optional<ChildProcess> tls_sphd, plain_sphd;
+  const auto tls_port = start_on_every_interface(tls_sphd, dir.path() / "tls", {});
+  if (!tls_port) GTEST_SKIP() << "cannot listen on 0.0.0.0 here: " << tls_sphd->err();
+  const auto token = client::read_first_line(dir.path() / "tls" / "token");
+  client::ClientOptions o;
+  o.target.address = client::Endpoint{"127.0.0.1", *tls_port};
+  o.target.token = token;
+  EXPECT_THROW(client::Client(o).connect(), client::ClientError) << "plaintext to TLS";
+  o.target.tls = true;
+  o.target.fingerprint = client::read_first_line(dir.path() / "tls" / "tls-fingerprint");
+  EXPECT_EQ(client::Client(o).server_status().server, "sphd");
+
+  const auto plain_port =
+      start_on_every_interface(plain_sphd, dir.path() / "plain", {"--insecure-listen"});
+  ASSERT_TRUE(plain_port) << plain_sphd->err();
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "plain" / "tls-fingerprint"));
+  client::ClientOptions p;
+  p.target.address = client::Endpoint{"127.0.0.1", *plain_port};
+  p.target.token = client::read_first_line(dir.path() / "plain" / "token");
+  EXPECT_EQ(client::Client(p).server_status().server, "sphd");
+  EXPECT_NE(read_file(dir.path() / "plain" / "sphd.log").find("--insecure-listen"),
+            std::string::npos);
+  tls_sphd->signal(SIGTERM);
+  plain_sphd->signal(SIGTERM);
+  EXPECT_EQ(tls_sphd->wait(Seconds(30)), 0);
+  EXPECT_EQ(plain_sphd->wait(Seconds(30)), 0);
 }
 
 TEST(Tls, PlaintextToATlsPortGetsNoJsonRpcAnswer) {

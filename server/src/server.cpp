@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <csignal>
+#include <future>
 #include <map>
 #include <optional>
 #include <thread>
@@ -35,7 +36,7 @@ struct Server::Impl {
   asio::awaitable<void> sample_loop();
   // Makes room for a new connection from `address`; false when every slot is authenticated.
   bool make_room(const std::string& address);
-  protocol::ServerMetrics::Connections connection_states() const;
+  protocol::ServerMetrics::Connections connection_states();
   void setup_tls();
   void begin_shutdown(const char* why);
 
@@ -198,7 +199,16 @@ bool Server::Impl::make_room(const std::string& address) {
   return true;
 }
 
-protocol::ServerMetrics::Connections Server::Impl::connection_states() const {
+protocol::ServerMetrics::Connections Server::Impl::connection_states() {
+  // The session table belongs to the io thread; a handler run elsewhere asks it there.
+  if (!io.get_executor().running_in_this_thread()) {
+    auto answer = std::make_shared<std::promise<protocol::ServerMetrics::Connections>>();
+    auto result = answer->get_future();
+    asio::post(io, [this, answer] { answer->set_value(connection_states()); });
+    // The io thread is gone only while stopping: then no counts rather than a hang.
+    if (result.wait_for(std::chrono::seconds(5)) != std::future_status::ready) return {};
+    return result.get();
+  }
   protocol::ServerMetrics::Connections c;
   for (const auto& [id, weak] : sessions) {
     const auto s = weak.lock();

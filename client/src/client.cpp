@@ -40,8 +40,7 @@ std::string random_key() {
 
 const protocol::HelloResult& Client::connect() {
   if (!connection_) {
-    connection_.emplace(
-        Connection::open(options_.target.endpoint(), options_.target.token, options_.timeouts));
+    connection_.emplace(open_connection(options_.target, options_.timeouts));
   }
   return connection_->server();
 }
@@ -73,6 +72,10 @@ json Client::call(std::string_view method, json params) {
 
 protocol::ServerStatus Client::server_status() {
   return read_result<protocol::ServerStatus>(m::kServerStatus, call(m::kServerStatus));
+}
+
+protocol::ServerMetrics Client::server_metrics() {
+  return read_result<protocol::ServerMetrics>(m::kServerMetrics, call(m::kServerMetrics));
 }
 
 protocol::SubmitResult Client::submit(protocol::SubmitParams params) {

@@ -21,6 +21,11 @@ sph_add_test(sphd_tests LABELS service
 target_compile_definitions(sphd_tests PRIVATE SPHD_PATH="$<TARGET_FILE:sphd>")
 add_dependencies(sphd_tests sphd)
 
+sph_add_test(connection_tests LABELS service
+  SOURCES connections_test.cpp
+  LIBS sph_service_test_support
+  TIMEOUT 300)
+
 # The dashboard's HTTP and WebSocket door with a Beast client (the browser test is below).
 find_package(Boost 1.74 REQUIRED)
 sph_add_test(http_tests LABELS service

@@ -1,5 +1,5 @@
 # Benchmarks: speed and error on the reference cases, as tables, CSV and plots. Not tests; run
-# them from the project root (they read cases/ and ../shared/reference/).
+# them from the project root (they read cases/ and reference/).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 

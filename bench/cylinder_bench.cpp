@@ -1,7 +1,7 @@
 // Cylinder benchmark (issue 4): flow past a circular cylinder at Re = 100 from
 // cases/cylinder_re100.json at three resolutions (D/Δx = 10, 12.5, 16 by default; --resolutions),
 // speed against error: particles, wall time, mean C_D, C_L amplitude and St of each run and their
-// errors against the mean of the references (../shared/reference/cylinder.md: C_D 1.356, C_L
+// errors against the mean of the references (reference/cylinder.md: C_D 1.356, C_L
 // amplitude 0.297, St 0.167, the means of Braza, Liu, Calhoun, Russell & Wang). Not a test: it
 // prints a table, writes DIR/cylinder_re100.csv and a plot of C_D and C_L against time with the
 // references' band (DIR/cylinder_re100.png). About 40 min on two idle cores at the default

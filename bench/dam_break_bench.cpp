@@ -31,7 +31,7 @@ using nlohmann::json;
 struct Options {
   std::string what = "all";
   std::filesystem::path out = "runs/bench";  // ignored by git
-  std::filesystem::path reference = "../shared/reference/martin_moyce_1952.csv";
+  std::filesystem::path reference = "reference/martin_moyce_1952.csv";
   int threads = 2;
   std::vector<int> resolutions = {25, 50, 100};
 };

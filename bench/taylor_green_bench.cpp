@@ -1,4 +1,4 @@
-// Speed against error on the Taylor–Green vortex (../shared/reference/taylor_green.md):
+// Speed against error on the Taylor–Green vortex (reference/taylor_green.md):
 // Re = 100 and 1000 at L/Δx = 25, 50, 100, 200, and the throughput on one and two threads.
 //   taylor_green_bench [--out DIR] [--end-time T] [--quick]
 // Prints the tables and writes DIR/taylor_green.csv and DIR/threads.csv.

@@ -326,7 +326,7 @@ std::map<std::string, double> Simulation::exact_errors() const {
     vmax = std::max(vmax, u.norm());
     ke += 0.5 * particles_.m[i] * u.squaredNorm();
   }
-  // Definitions of ../shared/reference/taylor_green.md, at the particle positions.
+  // Definitions of reference/taylor_green.md, at the particle positions.
   e["velocity_l2"] = den > 0 ? std::sqrt(num / den) : 0.0;
   e["decay"] = std::abs(vmax / tg.max_speed(t_) - 1.0);
   if (initial_kinetic_energy_ > 0) {

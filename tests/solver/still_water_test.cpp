@@ -1,4 +1,4 @@
-// A short still-water run (../shared/reference/hydrostatic.md): the shipped case
+// A short still-water run (reference/hydrostatic.md): the shipped case
 // cases/hydrostatic.json (H/Δx = 40) over t √(g/H) = 6 instead of 50 stays still: the bottom
 // pressure within 1 % of ρ0 g H, max |u| / √(gH) below 5·10⁻³ and not growing after the first
 // acoustic transient, no particle lost or in a wall, mass exact, and free-surface flags on the

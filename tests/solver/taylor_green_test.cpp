@@ -1,4 +1,4 @@
-// Whole Taylor–Green runs (../shared/reference/taylor_green.md): accuracy at the shipped
+// Whole Taylor–Green runs (reference/taylor_green.md): accuracy at the shipped
 // resolution, convergence under refinement, and the accuracy TIC buys under tension.
 #include <gtest/gtest.h>
 

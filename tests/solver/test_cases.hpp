@@ -17,7 +17,7 @@ inline std::filesystem::path fresh_dir(const std::string& name) {
   return d;
 }
 
-// The Taylor–Green vortex of ../shared/reference/taylor_green.md on [0, 1]^2.
+// The Taylor–Green vortex of reference/taylor_green.md on [0, 1]^2.
 inline nlohmann::json taylor_green_case(double dx, double end_time, double nu = 0.01) {
   return {
       {"name", "taylor_green_test"},

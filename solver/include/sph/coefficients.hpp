@@ -1,5 +1,5 @@
 // The analysis of a body's force-coefficient history (forces.hpp), for summary.json
-// `coefficients` (../shared/reference/cylinder.md):
+// `coefficients` (reference/cylinder.md):
 //   Shedding: C_L is smoothed by a centred moving average (`smoothing` wide, to take out the
 //     acoustic noise of a weakly compressible run) and its up-crossings of its mean over the
 //     last half of the record are found, with a hysteresis of ±30 % of its amplitude there, so

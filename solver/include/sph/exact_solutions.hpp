@@ -1,4 +1,4 @@
-// Exact solutions that runs are compared against (../shared/reference/).
+// Exact solutions that runs are compared against (reference/).
 #pragma once
 
 #include <cmath>

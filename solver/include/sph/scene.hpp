@@ -22,7 +22,7 @@ struct Box {
 };
 
 // Still water of depth H on the floor of a tank, under gravity g along -y
-// (../shared/reference/hydrostatic.md): u = 0, p(y) = ρ0 g (floor + H - y).
+// (reference/hydrostatic.md): u = 0, p(y) = ρ0 g (floor + H - y).
 struct StillWater {
   double depth = 0.0;  // H
   double floor = 0.0;  // y of the floor

@@ -1,5 +1,5 @@
 // The errors of a still-water run against its exact state (Scene::still_water;
-// ../shared/reference/hydrostatic.md), reported as module `still_water`, each output interval,
+// reference/hydrostatic.md), reported as module `still_water`, each output interval,
 // in Sample::errors (diagnostics.csv columns error_*, summary.json "errors"):
 //   bottom_pressure: |p_b - ρ0 g H| / (ρ0 g H), p_b the pressure interpolated on the floor at
 //     the middle of the tank (probes.hpp: the MLS fit of the fluid, exact for a linear field);

@@ -1,5 +1,7 @@
 # Tests mirror the source folders. Labels: `unit` (fast, seconds), `physics` (whole-case runs,
-# Release), `service` (a real daemon on loopback). `ctest -L unit` runs the fast ones.
+# Release), `service` (a real daemon on loopback), `ecosystem` (outputs opened by ParaView and
+# meshio).
+# `ctest -L unit` runs the fast ones.
 include(GoogleTest)
 
 # sph_add_test(NAME LABELS label... SOURCES file... LIBS lib... [TIMEOUT s])
@@ -20,3 +22,4 @@ add_subdirectory(solver)
 add_subdirectory(protocol)
 add_subdirectory(server)
 add_subdirectory(client)
+add_subdirectory(ecosystem)

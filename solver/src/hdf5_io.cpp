@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <array>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
@@ -116,6 +117,21 @@ void write_dataset(hid_t parent, const std::string& name, std::span<const T> val
 }
 
 template <class T>
+void write_rows(hid_t parent, const std::string& name, std::span<const T> values,
+                std::size_t columns) {
+  const std::array<hsize_t, 2> dims{values.size() / columns, columns};
+  Handle space(H5Screate_simple(2, dims.data(), nullptr), H5Sclose,
+               "create a dataspace for " + name);
+  Handle set(H5Dcreate2(parent, name.c_str(), native_type<T>(), space.get(), H5P_DEFAULT,
+                        H5P_DEFAULT, H5P_DEFAULT),
+             H5Dclose, "create dataset " + name);
+  if (!values.empty() &&
+      H5Dwrite(set.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0) {
+    fail("write dataset " + name);
+  }
+}
+
+template <class T>
 std::vector<T> read_dataset(hid_t parent, const std::string& name) {
   Handle set(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose, "open dataset " + name);
   Handle space(H5Dget_space(set.get()), H5Sclose, "read the dataspace of " + name);
@@ -135,6 +151,9 @@ template void write_dataset<std::int64_t>(hid_t, const std::string&, std::span<c
 template void write_dataset<std::uint8_t>(hid_t, const std::string&, std::span<const std::uint8_t>);
 template void write_dataset<std::uint32_t>(hid_t, const std::string&,
                                            std::span<const std::uint32_t>);
+template void write_rows<double>(hid_t, const std::string&, std::span<const double>, std::size_t);
+template void write_rows<std::int64_t>(hid_t, const std::string&, std::span<const std::int64_t>,
+                                       std::size_t);
 template std::vector<double> read_dataset<double>(hid_t, const std::string&);
 template std::vector<std::int64_t> read_dataset<std::int64_t>(hid_t, const std::string&);
 template std::vector<std::uint8_t> read_dataset<std::uint8_t>(hid_t, const std::string&);

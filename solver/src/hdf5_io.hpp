@@ -53,6 +53,10 @@ template <class T>
 void write_dataset(hid_t parent, const std::string& name, std::span<const T> values);
 template <class T>
 std::vector<T> read_dataset(hid_t parent, const std::string& name);
+// A 2-D dataset of values.size() / columns rows, `values` row after row.
+template <class T>
+void write_rows(hid_t parent, const std::string& name, std::span<const T> values,
+                std::size_t columns);
 
 void write_attribute(hid_t obj, const std::string& name, double value);
 void write_attribute(hid_t obj, const std::string& name, std::int64_t value);

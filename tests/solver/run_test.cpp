@@ -108,7 +108,12 @@ TEST(Run, WritesSummaryDiagnosticsAndSnapshots) {
   EXPECT_TRUE(fs::exists(out / "snapshots" / "snapshots.xmf"));
   std::ifstream xmf(out / "snapshots" / "snapshots.xmf");
   const std::string xml((std::istreambuf_iterator<char>(xmf)), {});
-  EXPECT_NE(xml.find("000002.h5:/Step#2/x"), std::string::npos);
+  // One N x 3 XYZ geometry and a velocity vector beside the scalars; every file holds /Step#0.
+  EXPECT_NE(xml.find("GeometryType=\"XYZ\""), std::string::npos);
+  EXPECT_EQ(xml.find("X_Y_Z"), std::string::npos);
+  EXPECT_NE(xml.find("000002.h5:/xdmf/position"), std::string::npos);
+  EXPECT_NE(xml.find("AttributeType=\"Vector\""), std::string::npos);
+  EXPECT_NE(xml.find("000002.h5:/Step#0/vx"), std::string::npos);
   EXPECT_NE(xml.find("<Time Value=\"0.4\"/>"), std::string::npos);
   fs::remove_all(out);
 }

@@ -1,7 +1,12 @@
 // Snapshots in the H5Part layout, one closed file per output time: `DIR/NNNNNN.h5` holding
-// the group `/Step#N` with 1-D datasets x, y, z (zeros in 2D), vx, vy, p, rho, m, id, kind,
-// flags and any module fields, and the attribute Time. Beside them `snapshots.xmf` (XDMF 3)
-// lists the whole series so ParaView opens it as one time-dependent particle set.
+// the group `/Step#0` (each file is a one-step H5Part file) with 1-D datasets x, y, z (zeros in
+// 2D), vx, vy, p, rho, m, id, kind, flags and any module fields, the attributes Time, Step (the
+// solver's step) and Index (NNNNNN); and the group `/xdmf` with what the XDMF index needs
+// beyond them: the N x 3 datasets position and velocity (z = 0 in 2D) and the N x 1 vertices
+// 0..N-1 (outside /Step#0, where H5Part readers expect 1-D datasets only). Beside them
+// `snapshots.xmf` (XDMF 3: a Polyvertex topology, XYZ geometry, a velocity Vector and every
+// scalar) lists the whole series so that ParaView (its Xdmf3 readers and the legacy one) and
+// meshio open it as one time-dependent particle set.
 #pragma once
 
 #include <filesystem>
@@ -15,6 +20,8 @@
 
 namespace sph {
 
+inline constexpr const char* kSnapshotGroup = "Step#0";
+
 struct SnapshotRecord {
   int index = 0;
   double t = 0.0;
@@ -23,7 +30,7 @@ struct SnapshotRecord {
   bool operator==(const SnapshotRecord&) const = default;
 };
 
-// One snapshot read back: its time, step and every dataset of its /Step#N group.
+// One snapshot read back: its time, step and every 1-D dataset of its /Step#0 group.
 struct SnapshotData {
   double t = 0.0;
   std::int64_t step = 0;

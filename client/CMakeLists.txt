@@ -2,7 +2,6 @@
 # streams and downloads; sph_client_tools: what sphctl draws and writes: the live view,
 # validation suites, reports), then the sphctl command line. Links the protocol only, never the
 # server or the solver.
-find_package(OpenSSL REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
@@ -13,7 +12,6 @@ add_library(sph_client
   src/endpoint.cpp
   src/errors.cpp
   src/server_target.cpp
-  src/sha256.cpp
   src/subscription.cpp
   src/tcp_socket.cpp
 )
@@ -21,7 +19,7 @@ add_library(sph::client ALIAS sph_client)
 target_include_directories(sph_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sph_client
   PUBLIC sph_protocol sph_json_paths nlohmann_json::nlohmann_json
-  PRIVATE sph_warnings OpenSSL::Crypto)
+  PRIVATE sph_warnings)
 
 add_library(sph_client_tools
   src/live_view.cpp
@@ -45,4 +43,5 @@ add_executable(sphctl
   apps/commands/watch.cpp
 )
 target_include_directories(sphctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/apps)
-target_link_libraries(sphctl PRIVATE sph_client sph_client_tools sph_warnings CLI11::CLI11)
+target_link_libraries(sphctl PRIVATE sph_client sph_client_tools sph_suggest sph_version sph_warnings
+  CLI11::CLI11)

@@ -11,17 +11,17 @@ add_library(sph_server
   src/handlers.cpp
   src/job_id.cpp
   src/job_runner.cpp
+  src/results.cpp
   src/scheduler.cpp
   src/server.cpp
   src/session.cpp
-  src/sha256.cpp
   src/sqlite.cpp
   src/store.cpp
 )
 add_library(sph::server ALIAS sph_server)
 target_include_directories(sph_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sph_server
-  PUBLIC sph_protocol sph_solver spdlog::spdlog nlohmann_json::nlohmann_json
+  PUBLIC sph_protocol sph_solver sph_version spdlog::spdlog nlohmann_json::nlohmann_json
   PRIVATE sph_warnings Boost::headers SQLite::SQLite3 OpenSSL::Crypto OpenMP::OpenMP_CXX
           Threads::Threads fmt::fmt)
 

@@ -5,6 +5,8 @@
 
 #include <csignal>
 #include <iostream>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "commands/commands.hpp"
@@ -12,6 +14,8 @@
 #include "commands/exit_codes.hpp"
 #include "sph/client/errors.hpp"
 #include "sph/protocol/jsonrpc.hpp"
+#include "sph/suggest.hpp"
+#include "sph/version.hpp"
 
 namespace {
 
@@ -32,6 +36,24 @@ Exit status:
   3  cannot reach or authenticate to the server
   4  not found: no such job (or snapshot))";
 
+// The command word of a command line that CLI11 refused, when it names no subcommand: the first
+// argument that is neither an option nor the value of a global option.
+std::optional<std::string> unknown_command(int argc, char** argv, const CLI::App& app) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--server" || a == "--token" || a == "--timeout") {
+      ++i;
+      continue;
+    }
+    if (a.rfind("-", 0) == 0) continue;
+    for (const auto* s : app.get_subcommands({})) {
+      if (s->get_name() == a) return std::nullopt;
+    }
+    return a;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -40,6 +62,7 @@ int main(int argc, char** argv) {
   Context ctx;
   CLI::App app{"sphctl: submit, watch, fetch and validate δ⁺-SPH runs on an sphd server."};
   app.footer(kFooter);
+  app.set_version_flag("--version", std::string("sphctl ") + sph::kVersion);
   app.require_subcommand(1);
   app.fallthrough();  // global options after the subcommand too
   app.add_option("--server", ctx.options.server, "HOST:PORT of sphd (else SPH_SERVER, else local)");
@@ -59,7 +82,16 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    if (const auto word = unknown_command(argc, argv, app)) {
+      std::vector<std::string> names;
+      for (const auto* s : app.get_subcommands({})) names.push_back(s->get_name());
+      std::cerr << "sphctl: \"" << *word << "\" is not a command" << sph::did_you_mean(*word, names)
+                << "; sphctl --help lists them\n";
+      return kExitUsage;
+    }
     app.exit(e);
     return kExitUsage;
   }

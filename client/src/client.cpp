@@ -111,4 +111,15 @@ protocol::SnapshotReadResult Client::read_snapshot(const protocol::SnapshotReadP
                                                    call(m::kSnapshotRead, to_json(params)));
 }
 
+std::vector<protocol::ResultFile> Client::results(const std::string& job_id) {
+  return read_result<protocol::ResultListResult>(m::kResultList,
+                                                 call(m::kResultList, job_id_params(job_id)))
+      .files;
+}
+
+protocol::SnapshotReadResult Client::read_result_file(const protocol::ResultReadParams& params) {
+  return read_result<protocol::SnapshotReadResult>(m::kResultRead,
+                                                   call(m::kResultRead, to_json(params)));
+}
+
 }  // namespace sph::client

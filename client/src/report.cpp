@@ -127,8 +127,11 @@ struct Row {
 std::vector<Row> rows_of(const SuiteOutcome& outcome) {
   std::vector<Row> rows;
   for (const auto& c : outcome.cases) {
-    const std::string state(protocol::to_string(c.state));
-    if (c.state != JobState::kSucceeded) {
+    const std::string state = c.state_text();
+    if (c.not_run) {
+      rows.push_back({c.spec.name, c.job_id.empty() ? "-" : c.job_id, state, "(the run)", "-",
+                      "succeeded", "ERROR (" + *c.not_run + ")"});
+    } else if (c.state != JobState::kSucceeded) {
       rows.push_back({c.spec.name, c.job_id, state, "(the run)", "-", "succeeded",
                       "FAIL (" + c.error.value_or("the job " + state) + ")"});
     }
@@ -241,8 +244,9 @@ json to_json(const SuiteOutcome& outcome) {
                      {"case", c.spec.case_file.string()},
                      {"set", c.spec.set},
                      {"job_id", c.job_id},
-                     {"state", protocol::to_string(c.state)},
+                     {"state", c.state_text()},
                      {"error", c.error ? json(*c.error) : json()},
+                     {"not_run", c.not_run ? json(*c.not_run) : json()},
                      {"wall_s", c.wall_s},
                      {"samples", c.samples.size()},
                      {"passed", c.passed()},
@@ -274,7 +278,11 @@ std::filesystem::path write_report(const SuiteOutcome& outcome, const std::files
     md << "\n## " << c.spec.name << "\n\n";
     md << "Case `" << c.spec.case_file.string() << "`";
     if (!c.spec.set.empty()) md << " with `" << c.spec.set.dump() << "`";
-    md << "; job " << c.job_id << " " << protocol::to_string(c.state);
+    if (c.not_run) {
+      md << "; **not run**: " << md_escape(*c.not_run);
+    } else {
+      md << "; job " << c.job_id << " " << protocol::to_string(c.state);
+    }
     if (c.error) md << " (" << md_escape(*c.error) << ")";
     md << "; " << c.samples.size() << " samples; run wall time " << format_duration(c.wall_s)
        << ".\n";
@@ -294,22 +302,28 @@ std::filesystem::path write_report(const SuiteOutcome& outcome, const std::files
 }
 
 std::string junit_xml(const SuiteOutcome& outcome) {
-  std::size_t tests = 0, failures = 0;
+  std::size_t tests = 0, failures = 0, errors = 0;
   std::ostringstream cases;
   for (const auto& c : outcome.cases) {
+    // The case itself (named as in the suite), then one test per expectation.
     const std::string cls = xml_escape(outcome.name + "." + c.spec.name);
     ++tests;
-    cases << "    <testcase classname=\"" << cls << "\" name=\"run\" time=\"" << c.wall_s
-          << "\">\n";
-    if (c.state != JobState::kSucceeded) {
+    cases << "    <testcase classname=\"" << xml_escape(outcome.name) << "\" name=\""
+          << xml_escape(c.spec.name) << "\" time=\"" << c.wall_s << "\">\n";
+    if (c.not_run) {
+      // It could not be tested at all: an error, not a failure.
+      ++errors;
+      cases << "      <error message=\"" << xml_escape(*c.not_run) << "\">case "
+            << xml_escape(c.spec.case_file.string()) << " not run</error>\n";
+    } else if (c.state != JobState::kSucceeded) {
       ++failures;
       const std::string why =
           c.error.value_or("the job " + std::string(protocol::to_string(c.state)));
       cases << "      <failure message=\"" << xml_escape(why) << "\">job " << xml_escape(c.job_id)
             << " " << protocol::to_string(c.state) << "</failure>\n";
     }
-    cases << "      <system-out>job " << xml_escape(c.job_id) << ", case "
-          << xml_escape(c.spec.case_file.string()) << "</system-out>\n";
+    cases << "      <system-out>" << (c.job_id.empty() ? "no job" : "job " + xml_escape(c.job_id))
+          << ", case " << xml_escape(c.spec.case_file.string()) << "</system-out>\n";
     cases << "    </testcase>\n";
     for (const auto& ch : c.checks) {
       ++tests;
@@ -329,10 +343,11 @@ std::string junit_xml(const SuiteOutcome& outcome) {
   std::ostringstream x;
   x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   x << "<testsuites name=\"" << xml_escape(outcome.name) << "\" tests=\"" << tests
-    << "\" failures=\"" << failures << "\" errors=\"0\" time=\"" << outcome.wall_s << "\">\n";
-  x << "  <testsuite name=\"" << xml_escape(outcome.name) << "\" tests=\"" << tests
-    << "\" failures=\"" << failures << "\" errors=\"0\" skipped=\"0\" time=\"" << outcome.wall_s
+    << "\" failures=\"" << failures << "\" errors=\"" << errors << "\" time=\"" << outcome.wall_s
     << "\">\n";
+  x << "  <testsuite name=\"" << xml_escape(outcome.name) << "\" tests=\"" << tests
+    << "\" failures=\"" << failures << "\" errors=\"" << errors << "\" skipped=\"0\" time=\""
+    << outcome.wall_s << "\">\n";
   x << cases.str();
   x << "  </testsuite>\n</testsuites>\n";
   return x.str();

@@ -1,6 +1,8 @@
 #include "sph/client/server_target.hpp"
 
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 
 #include "sph/client/errors.hpp"
@@ -35,8 +37,12 @@ std::filesystem::path default_data_dir(const Environment& env) {
 }
 
 std::string read_first_line(const std::filesystem::path& file) {
+  errno = 0;
   std::ifstream in(file);
-  if (!in) throw ConnectionError("cannot read " + file.string());
+  if (!in) {
+    throw ConnectionError("cannot read " + file.string() +
+                          (errno != 0 ? std::string(": ") + std::strerror(errno) : ""));
+  }
   std::string line;
   std::getline(in, line);
   line = trim(line);

@@ -1,10 +1,13 @@
 #include "sph/client/suite.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <set>
 
 #include "sph/client/text_plot.hpp"
+#include "sph/json_file.hpp"
 #include "sph/json_paths.hpp"
 
 namespace sph::client {
@@ -40,20 +43,6 @@ class Reader {
   std::string origin_;
 };
 
-std::string escape_pointer(const std::string& key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
 }  // namespace
 
 std::string Expectation::band() const {
@@ -81,8 +70,12 @@ Suite parse_suite(const json& doc, const std::filesystem::path& folder, const st
     SuiteCase c;
     const std::filesystem::path rel = r.string(entry, "case", at);
     c.case_file = (rel.is_absolute() ? rel : folder / rel).lexically_normal();
+    errno = 0;
     std::ifstream in(c.case_file);
-    if (!in) r.fail(at + "/case", "cannot read " + c.case_file.string());
+    if (!in) {
+      r.fail(at + "/case", "cannot read " + c.case_file.string() +
+                               (errno != 0 ? std::string(": ") + std::strerror(errno) : ""));
+    }
     c.case_json = json::parse(in, nullptr, /*allow_exceptions=*/false);
     if (c.case_json.is_discarded() || !c.case_json.is_object()) {
       r.fail(at + "/case", c.case_file.string() + " is not a JSON object");
@@ -94,14 +87,14 @@ Suite parse_suite(const json& doc, const std::filesystem::path& folder, const st
         try {
           set_path(c.case_json, key, value);
         } catch (const std::invalid_argument& e) {
-          r.fail(at + "/set/" + escape_pointer(key), e.what());
+          r.fail(at + "/set/" + json_pointer_token(key), e.what());
         }
       }
     }
     if (const auto expect = entry.find("expect"); expect != entry.end()) {
       r.object(*expect, at + "/expect");
       for (const auto& [key, band] : expect->items()) {
-        const std::string bp = at + "/expect/" + escape_pointer(key);
+        const std::string bp = at + "/expect/" + json_pointer_token(key);
         r.object(band, bp);
         r.only(band, bp, {"min", "max"});
         Expectation e;
@@ -134,10 +127,12 @@ Suite parse_suite(const json& doc, const std::filesystem::path& folder, const st
 }
 
 Suite load_suite(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw SuiteError(file.string() + ": cannot read the suite");
-  const json doc = json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (doc.is_discarded()) throw SuiteError(file.string() + ": not JSON");
+  json doc;
+  try {
+    doc = read_json_file(file);
+  } catch (const std::invalid_argument& e) {
+    throw SuiteError(e.what());
+  }
   const auto folder = std::filesystem::absolute(file).parent_path();
   Suite s = parse_suite(doc, folder, file.string());
   s.file = file;

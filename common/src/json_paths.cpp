@@ -30,6 +30,21 @@ std::optional<std::size_t> as_index(const std::string& s) {
 
 }  // namespace
 
+std::string json_pointer_token(std::string_view key) {
+  std::string out;
+  out.reserve(key.size());
+  for (const char c : key) {
+    if (c == '~') {
+      out += "~0";
+    } else if (c == '/') {
+      out += "~1";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 void set_path(nlohmann::json& doc, std::string_view path, nlohmann::json value) {
   const auto fail = [&](const std::string& why) {
     return std::invalid_argument(std::string(path) + ": " + why);

@@ -18,7 +18,7 @@ std::map<std::string, double> read_numbers(Fields& f, std::string_view key) {
   if (!v->is_object()) f.fail(key, "must be an object of numbers");
   for (const auto& [name, x] : v->items()) {
     if (!x.is_number()) {
-      throw invalid_at(f.code(), f.path_of(key) + "/" + detail::escape_pointer_token(name),
+      throw invalid_at(f.code(), f.path_of(key) + "/" + json_pointer_token(name),
                        "must be a number");
     }
     out[name] = x.get<double>();

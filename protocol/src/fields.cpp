@@ -4,27 +4,13 @@ namespace sph::protocol::detail {
 
 using nlohmann::json;
 
-std::string escape_pointer_token(std::string_view key) {
-  std::string out;
-  for (const char c : key) {
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
 Fields::Fields(const json& j, std::string path, ErrorCode code, Strictness strictness)
     : j_(j), path_(std::move(path)), code_(code), strictness_(strictness) {
   if (!j_.is_object()) throw invalid_at(code_, path_, "must be an object");
 }
 
 std::string Fields::path_of(std::string_view key) const {
-  return path_ + "/" + escape_pointer_token(key);
+  return path_ + "/" + json_pointer_token(key);
 }
 
 void Fields::fail(std::string_view key, const std::string& rule) const {

@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "sph/json_paths.hpp"  // json_pointer_token
 #include "sph/protocol/rpc_error.hpp"
 
 namespace sph::protocol::detail {
@@ -63,9 +64,6 @@ class Fields {
   Strictness strictness_;
   std::set<std::string, std::less<>> read_;
 };
-
-// RFC 6901 escaping of one reference token.
-std::string escape_pointer_token(std::string_view key);
 
 }  // namespace sph::protocol::detail
 

@@ -1,7 +1,7 @@
 // sphd: the δ⁺-SPH simulation daemon, a durable job queue served as JSON-RPC 2.0 over NDJSON/TCP
 // (protocol/README.md).
 //   sphd --listen HOST:PORT --data DIR [--workers N] [--checkpoint-interval SECONDS]
-//        [--log-level L] [--token-file FILE] [--threads N] [...]
+//        [--log-level L] [--token-file FILE] [--threads N] [--config FILE] [--version] [...]
 // Exit status: 0 after a clean stop (SIGTERM, SIGINT), 1 on a runtime error, 2 on a bad command
 // line.
 #include <fmt/format.h>
@@ -14,6 +14,7 @@
 #include "sph/server/config.hpp"
 #include "sph/server/data_dir.hpp"
 #include "sph/server/server.hpp"
+#include "sph/version.hpp"
 
 namespace {
 
@@ -30,6 +31,11 @@ int main(int argc, char** argv) {
   std::string listen = fmt::format("127.0.0.1:{}", sph::server::kDefaultPort);
   std::string data_dir, token_file;
   std::string log_level = "info";
+  app.set_version_flag("--version", std::string("sphd ") + sph::kVersion);
+  // Every option below may also be given in a file (TOML: `listen = "0.0.0.0:7878"`, one per
+  // line, the option's long name without its dashes); the command line wins over the file.
+  app.set_config("--config", "", "Read options from this file (TOML, key = value)");
+  app.allow_config_extras(CLI::config_extras_mode::error);  // a mistyped key is no silent default
   app.add_option("--listen", listen,
                  "HOST:PORT to listen on; port 0 picks a free one (see DIR/endpoint)")
       ->capture_default_str();
@@ -72,6 +78,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);

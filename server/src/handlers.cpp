@@ -2,7 +2,6 @@
 
 #include <openssl/crypto.h>
 
-#include <fstream>
 #include <map>
 
 #include "sph/case.hpp"
@@ -10,6 +9,7 @@
 #include "sph/protocol/event_messages.hpp"
 #include "sph/protocol/job_messages.hpp"
 #include "sph/protocol/methods.hpp"
+#include "sph/protocol/result_messages.hpp"
 #include "sph/protocol/session_messages.hpp"
 #include "sph/protocol/snapshot_messages.hpp"
 #include "sph/protocol/version.hpp"
@@ -17,6 +17,7 @@
 #include "sph/server/data_dir.hpp"
 #include "sph/server/job_id.hpp"
 #include "sph/server/job_runner.hpp"
+#include "sph/server/results.hpp"
 #include "sph/server/version.hpp"
 
 namespace sph::server {
@@ -188,32 +189,28 @@ json snapshot_read(Service& s, const json& params) {
     throw protocol::invalid_at(ErrorCode::kInvalidParams, "/index",
                                "job " + p.job_id + " has no snapshot " + std::to_string(p.index));
   }
-  // A plain read of a closed file (the solver writes snapshots to a temp file and renames it).
-  const auto file = job_dir(s.jobs_dir, id) / row->file;
-  std::ifstream in(file, std::ios::binary);
+  return to_json(read_chunk(job_dir(s.jobs_dir, id) / row->file, p.offset, p.length,
+                            "snapshot " + std::to_string(p.index) + " of " + p.job_id));
+}
+
+json result_list(Service& s, const json& params) {
+  const auto p = protocol::JobIdParams::from_json(params);
+  const std::int64_t id = existing_job(s, p.job_id);
+  return to_json(
+      protocol::ResultListResult{list_results(job_dir(s.jobs_dir, id), s.store.snapshots(id))});
+}
+
+json result_read(Service& s, const json& params) {
+  const auto p = protocol::ResultReadParams::from_json(params);
+  const std::int64_t id = existing_job(s, p.job_id);
+  const auto file = job_dir(s.jobs_dir, id) / p.path;
   std::error_code ec;
-  const auto size = std::filesystem::file_size(file, ec);
-  if (!in || ec) {
-    throw RpcError(ErrorCode::kGone, "snapshot " + std::to_string(p.index) + " of " + p.job_id +
-                                         " is no longer there");
+  if (!is_result_path(p.path) || !std::filesystem::is_regular_file(file, ec)) {
+    throw protocol::invalid_at(
+        ErrorCode::kInvalidParams, "/path",
+        "job " + p.job_id + " has no result file \"" + p.path + "\" (result.list names them)");
   }
-  const auto total = static_cast<std::int64_t>(size);
-  if (p.offset > total) {
-    throw protocol::invalid_at(ErrorCode::kInvalidParams, "/offset",
-                               "is past the end of the file (" + std::to_string(total) + " bytes)");
-  }
-  const std::int64_t n = std::min({p.length, protocol::kMaxReadLength, total - p.offset});
-  protocol::SnapshotReadResult r;
-  r.offset = p.offset;
-  r.size = total;
-  r.bytes.resize(static_cast<std::size_t>(n));
-  in.seekg(p.offset);
-  in.read(r.bytes.data(), n);
-  if (in.gcount() != n) {
-    throw RpcError(ErrorCode::kInternalError, "cannot read snapshot " + std::to_string(p.index));
-  }
-  r.eof = p.offset + n >= total;
-  return to_json(r);
+  return to_json(read_chunk(file, p.offset, p.length, p.path + " of " + p.job_id));
 }
 
 json dispatch(Service& s, SessionState& session, const protocol::Request& r, Handled& out) {
@@ -242,6 +239,10 @@ json dispatch(Service& s, SessionState& session, const protocol::Request& r, Han
        [](Service& sv, SessionState&, const json& p, Handled&) { return snapshot_list(sv, p); }},
       {m::kSnapshotRead,
        [](Service& sv, SessionState&, const json& p, Handled&) { return snapshot_read(sv, p); }},
+      {m::kResultList,
+       [](Service& sv, SessionState&, const json& p, Handled&) { return result_list(sv, p); }},
+      {m::kResultRead,
+       [](Service& sv, SessionState&, const json& p, Handled&) { return result_read(sv, p); }},
   };
   const auto it = kMethods.find(r.method);
   if (it == kMethods.end()) {

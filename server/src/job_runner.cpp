@@ -9,7 +9,7 @@
 #include "sph/scene.hpp"
 #include "sph/server/data_dir.hpp"
 #include "sph/server/job_id.hpp"
-#include "sph/server/sha256.hpp"
+#include "sph/sha256.hpp"
 #include "sph/simulation.hpp"
 
 namespace sph::server {

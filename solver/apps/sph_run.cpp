@@ -6,30 +6,21 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
-#include <fstream>
 #include <iostream>
 
 #include "progress_printer.hpp"
 #include "sph/case.hpp"
 #include "sph/case_error.hpp"
+#include "sph/json_file.hpp"
 #include "sph/json_paths.hpp"
 #include "sph/scene.hpp"
 #include "sph/simulation.hpp"
+#include "sph/version.hpp"
 
 namespace {
 
 constexpr int kExitFailed = 1;
 constexpr int kExitUsage = 2;
-
-nlohmann::json read_json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot open " + path);
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::invalid_argument(path + " is not valid JSON: " + e.what());
-  }
-}
 
 // On a restart only the end time and the output intervals may change.
 void check_restart_overrides(const std::vector<std::string>& sets) {
@@ -56,6 +47,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   int threads = 0;
   double checkpoint_every = 0;
+  app.set_version_flag("--version", std::string("sph-run ") + sph::kVersion);
   app.add_option("case", case_path, "The case (JSON); optional with --restart");
   app.add_option("--out,-o", out_dir, "Results folder")->required();
   app.add_option("--set", sets,
@@ -72,6 +64,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);
@@ -94,7 +88,7 @@ int main(int argc, char** argv) {
       spdlog::info("restarted from {} at t = {}, step {}", restart_path, sim->time(), sim->steps());
     } else {
       if (case_path.empty()) throw std::invalid_argument("a case file is required (or --restart)");
-      nlohmann::json doc = read_json_file(case_path);
+      nlohmann::json doc = sph::read_json_file(case_path);
       for (const auto& s : sets) sph::apply_override(doc, s);
       sim.emplace(sph::assemble(sph::make_scene(sph::Case::from_json(doc)), options));
     }

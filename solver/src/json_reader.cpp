@@ -3,22 +3,9 @@
 #include <fmt/format.h>
 #include <cmath>
 
-namespace sph {
+#include "sph/suggest.hpp"
 
-std::string json_pointer_token(std::string_view key) {
-  std::string out;
-  out.reserve(key.size());
-  for (char c : key) {
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
+namespace sph {
 
 JsonReader::JsonReader(const nlohmann::json& value, std::string path)
     : value_(&value), path_(std::move(path)) {
@@ -30,12 +17,24 @@ std::string JsonReader::path_of(std::string_view key) const {
 }
 
 bool JsonReader::has(std::string_view key) const {
+  known_.emplace(key);
   return value_->contains(key);
 }
 
 const nlohmann::json& JsonReader::get(std::string_view key) {
+  known_.emplace(key);
   auto it = value_->find(key);
-  if (it == value_->end()) throw CaseError(path_of(key), "is required");
+  if (it == value_->end()) {
+    // A present key that is a typo of this one is named: "nuu" for a missing "nu".
+    std::vector<std::string> present;
+    for (const auto& [k, v] : value_->items()) present.push_back(k);
+    std::string hint;
+    for (const auto& k : present) {
+      if (!read_.contains(k) && nearest(k, {std::string(key)})) hint = k;
+    }
+    throw CaseError(path_of(key), hint.empty() ? "is required"
+                                               : "is required (is \"" + hint + "\" a typo of it?)");
+  }
   read_.emplace(key);
   return *it;
 }
@@ -164,7 +163,10 @@ std::string JsonReader::choice(std::string_view key, const std::vector<std::stri
 
 void JsonReader::finish() const {
   for (const auto& [key, v] : value_->items()) {
-    if (!read_.contains(key)) throw CaseError(path_of(key), "unknown key");
+    if (!read_.contains(key)) {
+      throw CaseError(path_of(key),
+                      "unknown key" + did_you_mean(key, {known_.begin(), known_.end()}));
+    }
   }
 }
 

@@ -12,10 +12,10 @@
 #include "sph/client/live_view.hpp"
 #include "sph/client/report.hpp"
 #include "sph/client/server_target.hpp"
-#include "sph/client/sha256.hpp"
 #include "sph/client/suite.hpp"
 #include "sph/client/text_plot.hpp"
 #include "sph/json_paths.hpp"
+#include "sph/sha256.hpp"
 
 namespace sph::client {
 namespace {

@@ -15,7 +15,7 @@
 #include "service_fixtures.hpp"
 #include "sph/client/client.hpp"
 #include "sph/client/download.hpp"
-#include "sph/client/sha256.hpp"
+#include "sph/sha256.hpp"
 
 namespace sph::test {
 namespace {
@@ -152,10 +152,27 @@ TEST(Sphctl, EveryCommandWithItsJsonOutput) {
   EXPECT_EQ(read_file(out), read_file(server_file));
   EXPECT_EQ(fetched["files"][0]["index"], 1);
   EXPECT_EQ(fetched["files"][0]["resumed_from"], 0);
-  r = sphctl({"fetch", a, "--all", "-o", (dir.path() / "all").string()}, env);
+  // fetch --all: every result file in the job folder's layout, into a folder it creates.
+  const auto all = dir.path() / "fetched" / "new";
+  r = sphctl({"fetch", a, "--all", "-o", all.string() + "/", "--json"}, env);
   ASSERT_EQ(r.rc, 0) << r.err;
-  EXPECT_EQ(read_file(dir.path() / "all" / "000000.h5"),
-            read_file(sphd.data() / "jobs" / a / "snapshots" / "000000.h5"));
+  const auto job_dir = sphd.data() / "jobs" / a;
+  for (const char* f : {"case.json", "summary.json", "diagnostics.csv", "snapshots/000000.h5",
+                        "snapshots/000001.h5", "snapshots/snapshots.xmf"}) {
+    ASSERT_TRUE(std::filesystem::exists(all / f)) << f;
+    EXPECT_EQ(read_file(all / f), read_file(job_dir / f)) << f;
+  }
+  EXPECT_FALSE(std::filesystem::exists(all / "checkpoint.h5")) << "not a result";
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(job_dir)) {
+    const std::string name = e.path().filename().string();
+    files += e.is_regular_file() && name != "checkpoint.h5" ? 1 : 0;
+  }
+  EXPECT_EQ(json_of(r)["files"].size(), files) << "every result file of the job";
+  r = sphctl({"fetch", a, "--all", "-o", all.string()}, env);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("snapshots/snapshots.xmf"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(already complete)"), std::string::npos) << "fetched again: kept";
 
   // cancel a running job, delete it; a running one cannot be deleted.
   const std::string e = submit(sphd, dir.path(), endless_case());
@@ -237,9 +254,18 @@ TEST(Sphctl, ExitCodes) {
   EXPECT_NE(r.err.find("/dx: must be > 0"), std::string::npos) << r.err;
   r = sphctl({"submit", (dir.path() / "missing.json").string()}, env);
   EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("missing.json: cannot read it: No such file or directory"),
+            std::string::npos)
+      << r.err;
   std::ofstream(dir.path() / "not.json") << "{ nope";
   r = sphctl({"submit", (dir.path() / "not.json").string()}, env);
   EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("not.json: not JSON: line 1, column 4: syntax error"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("json.exception"), std::string::npos) << "no library prefix: " << r.err;
+  r = sphctl({"sumbit", good}, env);
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("\"sumbit\" is not a command (did you mean \"submit\"?)"), std::string::npos)
+      << r.err;
   r = sphctl({"submit", good, "--set", "dx"}, env);
   EXPECT_EQ(r.rc, 2);
   for (const std::vector<std::string>& args : {std::vector<std::string>{},
@@ -255,7 +281,10 @@ TEST(Sphctl, ExitCodes) {
   r = sphctl({"list", "--json"}, env);
   EXPECT_EQ(json_of(r)["jobs"].size(), 2u) << "nothing invalid was submitted";
 
-  // 0 for --help, which documents the exit codes.
+  // 0 for --version and --help, which documents the exit codes.
+  r = sphctl({"--version"}, {});
+  EXPECT_EQ(r.rc, 0);
+  EXPECT_EQ(r.out, "sphctl 0.1.0\n");
   r = sphctl({"--help"}, {});
   EXPECT_EQ(r.rc, 0);
   EXPECT_NE(r.out.find("3  cannot reach or authenticate to the server"), std::string::npos);
@@ -403,7 +432,8 @@ TEST(Sphctl, ValidatePassingAndFailingSuites) {
   EXPECT_EQ(results["cases"][0]["checks"][0]["passed"], false);
   EXPECT_EQ(results["cases"][0]["checks"][1]["passed"], true);
 
-  // A failed job fails its case; an invalid case or suite is a usage error (and leaves no job).
+  // A failed job fails its case; a case the server refuses is an error of that case while the
+  // others still run; a suite that cannot be read is a usage error.
   json with_failure = tg_suite("with-failure", 0.5);
   with_failure["cases"].push_back({{"case", write_json(dir.path(), "bad.json", failing_case())}});
   r = sphctl({"validate", write_json(dir.path(), "wf.json", with_failure)}, env);
@@ -412,11 +442,30 @@ TEST(Sphctl, ValidatePassingAndFailingSuites) {
   json invalid = tg_suite("invalid", 0.5);
   invalid["cases"][0]["set"]["dx"] = -1;
   invalid["cases"].insert(invalid["cases"].begin(), tg_suite("x", 1)["cases"][0]);
-  r = sphctl({"validate", write_json(dir.path(), "inv.json", invalid)}, env);
-  EXPECT_EQ(r.rc, 2) << r.err;
-  EXPECT_NE(r.err.find("/dx"), std::string::npos) << r.err;
-  r = sphctl({"list", "--state", "queued", "--json"}, env);
-  EXPECT_TRUE(json_of(r)["jobs"].empty()) << "the suite's other job was cancelled";
+  r = sphctl({"validate", write_json(dir.path(), "inv.json", invalid), "--junit",
+              (dir.path() / "inv.xml").string(), "--report", (dir.path() / "ri").string()},
+             env);
+  EXPECT_EQ(r.rc, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("ERROR (the server refused the case: /dx: must be > 0)"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("FAILED: 1 of 2 cases of invalid passed (1 not run)"), std::string::npos)
+      << r.out;
+  const std::string inv = read_file(dir.path() / "inv.xml");
+  EXPECT_NE(inv.find("errors=\"1\""), std::string::npos) << inv;
+  EXPECT_NE(inv.find("<error message=\"the server refused the case: /dx: must be &gt; 0\""),
+            std::string::npos)
+      << inv;
+  EXPECT_NE(read_file(dir.path() / "ri" / "report.md").find("**not run**"), std::string::npos);
+  r = sphctl({"list", "--state", "succeeded", "--json"}, env);
+  EXPECT_EQ(json_of(r)["jobs"].size(), 5u) << "the suite's valid case ran";
+
+  // An unreachable server: every case is an error, the JUnit and the report are still written.
+  r = sphctl(
+      {"validate", pass, "--server", "127.0.0.1:1", "--junit", (dir.path() / "down.xml").string()},
+      env);
+  EXPECT_EQ(r.rc, 1) << r.out << r.err;
+  const std::string down = read_file(dir.path() / "down.xml");
+  EXPECT_NE(down.find("<error message=\"cannot reach the server"), std::string::npos) << down;
   r = sphctl({"validate", write_json(dir.path(), "typo.json", {{"name", "t"}, {"casse", {}}})},
              env);
   EXPECT_EQ(r.rc, 2);

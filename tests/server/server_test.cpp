@@ -8,17 +8,24 @@
 #include <algorithm>
 #include <atomic>
 #include <fstream>
+#include <iterator>
+#include <map>
 #include <set>
 #include <thread>
 
 #include "service_fixtures.hpp"
 #include "sph/protocol/base64.hpp"
-#include "sph/server/sha256.hpp"
+#include "sph/sha256.hpp"
 
 namespace sph::test {
 namespace {
 
 using nlohmann::json;
+
+std::string read_file(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
 
 std::string submit(RpcClient& c, const json& case_json, json extra = json::object()) {
   extra["case"] = case_json;
@@ -101,13 +108,13 @@ TEST(Server, StreamsAJobToItsEndAndServesItsSnapshots) {
   }
   EXPECT_GT(reads, 1);
   EXPECT_EQ(static_cast<std::int64_t>(bytes.size()), last["bytes"].get<std::int64_t>());
-  EXPECT_EQ(server::sha256_hex(bytes), last["sha256"]);
+  EXPECT_EQ(sha256_hex(bytes), last["sha256"]);
 
   const auto fetched = dir.path() / "fetched.h5";
   std::ofstream(fetched, std::ios::binary) << bytes;
   const hid_t file = H5Fopen(fetched.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(file, 0) << "the fetched snapshot is not HDF5";
-  const std::string group = "Step#" + std::to_string(last["index"].get<int>());
+  const std::string group = "Step#0";  // every snapshot file is a one-step H5Part file
   const hid_t x = H5Dopen2(file, (group + "/x").c_str(), H5P_DEFAULT);
   ASSERT_GE(x, 0);
   const hid_t space = H5Dget_space(x);
@@ -122,6 +129,56 @@ TEST(Server, StreamsAJobToItsEndAndServesItsSnapshots) {
   EXPECT_EQ(past_end.error->data["path"], "/offset");
   const auto no_such = c->call("snapshot.read", {{"job_id", id}, {"index", 999}});
   EXPECT_EQ(no_such.error->data["path"], "/index");
+}
+
+TEST(Server, ListsAndServesEveryResultFileButNothingElse) {
+  TempDir dir;
+  LiveServer server(test_config(dir.path()));
+  auto c = server.client();
+  const std::string id = submit(*c, small_case());
+  c->result("job.subscribe", {{"job_id", id}, {"after_seq", 0}});
+  events_until(*c, is_final_state);
+  const auto folder = dir.path() / "jobs" / id;
+  std::ofstream(folder / "checkpoint.h5") << "resume state, not a result";
+  std::ofstream(folder / "half.csv.tmp") << "being written";
+  std::filesystem::create_directories(folder / "plots");
+  std::ofstream(folder / "plots" / "cd.svg") << "<svg/>";
+
+  const json list = c->result("result.list", {{"job_id", id}});
+  std::map<std::string, json> files;
+  for (const auto& f : list["files"]) files[f["path"].get<std::string>()] = f;
+  for (const char* want : {"case.json", "summary.json", "diagnostics.csv", "snapshots/000000.h5",
+                           "snapshots/snapshots.xmf", "plots/cd.svg"}) {
+    ASSERT_TRUE(files.contains(want)) << want << " in " << list.dump();
+    const std::string bytes = read_file(folder / want);
+    EXPECT_EQ(files[want]["bytes"], bytes.size()) << want;
+    EXPECT_EQ(files[want]["sha256"], sha256_hex(bytes)) << want;
+  }
+  EXPECT_FALSE(files.contains("checkpoint.h5"));
+  EXPECT_FALSE(files.contains("half.csv.tmp"));
+  for (const auto& [path, f] : files) EXPECT_NE(path.find(".tmp"), path.size() - 4) << path;
+
+  // The XDMF index, read back in small chunks and checked against the listed digest.
+  std::string xmf;
+  for (bool eof = false; !eof;) {
+    const json r = c->result("result.read", {{"job_id", id},
+                                             {"path", "snapshots/snapshots.xmf"},
+                                             {"offset", xmf.size()},
+                                             {"length", 700}});
+    ASSERT_EQ(r["offset"].get<std::size_t>(), xmf.size());
+    xmf += protocol::base64_decode(r["data"].get<std::string>());
+    eof = r["eof"].get<bool>();
+  }
+  EXPECT_EQ(sha256_hex(xmf), files["snapshots/snapshots.xmf"]["sha256"]);
+
+  // Only listed files: no way out of the job's folder, nor into its checkpoint.
+  for (const char* bad : {"checkpoint.h5", "../../sphd.db", "/etc/passwd", "snapshots/../case.json",
+                          "snapshots", "half.csv.tmp", "nothing.csv", "./case.json"}) {
+    const auto r = c->call("result.read", {{"job_id", id}, {"path", bad}});
+    EXPECT_EQ(error_code(r), -32602) << bad;
+    if (r.error) EXPECT_EQ(r.error->data["path"], "/path") << bad;
+  }
+  EXPECT_EQ(error_code(c->call("result.list", {{"job_id", "job-999"}})), 1002);
 }
 
 TEST(Server, CancelsRunningAndQueuedJobs) {

@@ -66,6 +66,28 @@ TEST(Sphd, CreatesAPrivateTokenOnceAndHonoursTokenFile) {
       << "another daemon's token is refused";
 }
 
+TEST(Sphd, ReadsItsOptionsFromAConfigFileAndTheCommandLineWins) {
+  TempDir dir;
+  const auto token = dir.path() / "token-from-config";
+  std::ofstream(token) << "configured\n";
+  const auto conf = dir.path() / "sphd.conf";
+  // The shipped file (every option at its default; listen 127.0.0.1:7878), then what a user adds.
+  std::ifstream shipped("deploy/sphd.conf");
+  ASSERT_TRUE(shipped) << "run from the project root";
+  std::ofstream(conf) << shipped.rdbuf() << "token-file = \"" << token.string()
+                      << "\"\nworkers = 3\n";
+  SphdProcess sphd(dir.path() / "data", {"--config", conf.string(), "--workers", "2"});
+  EXPECT_NE(sphd.port(), 7878) << "--listen on the command line beats the file's";
+  RpcClient c("127.0.0.1", sphd.port());
+  c.hello("configured");  // token-file came from the file
+  EXPECT_EQ(c.result("server.status")["workers"], 2) << "--workers beats the file's";
+
+  std::ofstream(dir.path() / "bad.conf") << "wrokers = 2\n";
+  const auto bad = dir.path() / "bad.conf";
+  EXPECT_THROW(SphdProcess(dir.path() / "data2", {"--config", bad.string()}), std::exception)
+      << "an unknown key in the file is an error";
+}
+
 TEST(Sphd, ResumesAfterKill9WithTheStreamContiguous) {
   TempDir dir;
   const auto data = dir.path() / "data";

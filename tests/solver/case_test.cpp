@@ -107,6 +107,34 @@ const BadCase kBadCases[] = {
 
 INSTANTIATE_TEST_SUITE_P(Table, BadCaseTest, ::testing::ValuesIn(kBadCases));
 
+TEST(Case, AMistypedKeyIsAnsweredWithTheNearestKnownOne) {
+  json j = test::taylor_green_case(0.02, 1.0);
+  j["fluid"]["nuu"] = 0.01;
+  j["fluid"].erase("nu");
+  try {
+    Case::from_json(j);
+    FAIL() << "accepted";
+  } catch (const CaseError& e) {
+    EXPECT_EQ(std::string(e.what()), "/fluid/nu: is required (is \"nuu\" a typo of it?)");
+  }
+  j = test::taylor_green_case(0.02, 1.0);
+  j["output"]["evrey"] = 0.1;  // an optional key: a swap of neighbours is one edit
+  try {
+    Case::from_json(j);
+    FAIL() << "accepted";
+  } catch (const CaseError& e) {
+    EXPECT_EQ(std::string(e.what()), "/output/evrey: unknown key (did you mean \"every\"?)");
+  }
+  j = test::taylor_green_case(0.02, 1.0);
+  j["viscosity"] = 1;  // nothing near: no guess
+  try {
+    Case::from_json(j);
+    FAIL() << "accepted";
+  } catch (const CaseError& e) {
+    EXPECT_EQ(std::string(e.what()), "/viscosity: unknown key");
+  }
+}
+
 TEST(Overrides, SetByDottedPathBeforeValidation) {
   json j = test::taylor_green_case(0.02, 1.0);
   apply_override(j, "dx=0.05");

@@ -8,6 +8,7 @@
 #include "commands/commands.hpp"
 #include "commands/exit_codes.hpp"
 #include "sph/client/text_plot.hpp"
+#include "sph/json_file.hpp"
 #include "sph/json_paths.hpp"
 #include "sph/protocol/methods.hpp"
 
@@ -18,13 +19,11 @@ using nlohmann::json;
 namespace m = protocol::method;
 
 nlohmann::json read_case(const std::string& file, const std::vector<std::string>& sets) {
-  std::ifstream in(file);
-  if (!in) throw CliError(kExitUsage, "cannot read the case " + file);
   json c;
   try {
-    c = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw CliError(kExitUsage, file + " is not JSON: " + e.what());
+    c = sph::read_json_file(file);
+  } catch (const std::invalid_argument& e) {
+    throw CliError(kExitUsage, e.what());
   }
   if (!c.is_object()) throw CliError(kExitUsage, file + ": a case is a JSON object");
   for (const auto& s : sets) {

@@ -1,6 +1,8 @@
 // sphctl validate: runs a suite (cases with expectations on their summaries), prints the
 // pass/fail table, writes the Markdown report with plots and, when asked, JUnit XML.
-// Exit status 0 when every case passed, 1 otherwise.
+// A case the server refuses or that cannot be run (the server unreachable) is reported as an
+// error of that case; the other cases still run. Exit status 0 when every case passed, 1
+// otherwise (2 for a suite file that cannot be read).
 #include <iostream>
 #include <memory>
 
@@ -60,7 +62,11 @@ minute), cases/suites/reference.json (the full validation).
           if (bar) std::cerr << "\r\x1b[2K" << std::flush;
           std::size_t ok = 0;
           for (const auto& ch : c.checks) ok += ch.passed ? 1 : 0;
-          ctx.note("  " + c.spec.name + ": " + std::string(protocol::to_string(c.state)) +
+          if (c.not_run) {
+            ctx.note("  " + c.spec.name + ": not run (" + *c.not_run + ")  ERROR");
+            return;
+          }
+          ctx.note("  " + c.spec.name + ": " + c.state_text() +
                    (c.error ? " (" + *c.error + ")" : "") + ", " + std::to_string(ok) + "/" +
                    std::to_string(c.checks.size()) + " expectations hold" +
                    (c.passed() ? "" : "  FAIL"));
@@ -74,9 +80,12 @@ minute), cases/suites/reference.json (the full validation).
           ctx.emit(client::to_json(outcome));
         } else {
           for (const auto& line : client::result_table(outcome)) ctx.say(line);
+          std::size_t not_run = 0;
+          for (const auto& c : outcome.cases) not_run += c.not_run ? 1 : 0;
           ctx.say(std::string(outcome.passed() ? "PASSED" : "FAILED") + ": " +
                   std::to_string(outcome.cases.size() - outcome.failed_cases()) + " of " +
-                  std::to_string(outcome.cases.size()) + " cases of " + outcome.name + " passed");
+                  std::to_string(outcome.cases.size()) + " cases of " + outcome.name + " passed" +
+                  (not_run > 0 ? " (" + std::to_string(not_run) + " not run)" : ""));
         }
         if (!o->report.empty()) {
           const auto file = client::write_report(outcome, o->report, "." + o->plots);

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
 #include <string_view>
 
 namespace sph {
@@ -16,6 +17,10 @@ void set_path(nlohmann::json& doc, std::string_view path, nlohmann::json value);
 // `--set KEY=VALUE`: the value is read as JSON when it parses (numbers, true/false, arrays,
 // objects), else as a string. Throws std::invalid_argument naming the assignment.
 void apply_override(nlohmann::json& doc, std::string_view assignment);
+
+// One reference token of a JSON Pointer (RFC 6901: '~' -> "~0", '/' -> "~1"): how every error
+// names a member, in a case, a suite or a protocol message.
+std::string json_pointer_token(std::string_view key);
 
 // The value at `path`, or nullptr when there is none.
 const nlohmann::json* find_path(const nlohmann::json& doc, std::string_view path);

@@ -10,12 +10,10 @@
 #include <vector>
 
 #include "sph/case_error.hpp"
+#include "sph/json_paths.hpp"  // json_pointer_token
 #include "sph/vec.hpp"
 
 namespace sph {
-
-// Escapes one reference token for a JSON Pointer (RFC 6901: '~' -> "~0", '/' -> "~1").
-std::string json_pointer_token(std::string_view key);
 
 class JsonReader {
  public:
@@ -53,7 +51,8 @@ class JsonReader {
   std::string choice(std::string_view key, const std::vector<std::string>& allowed,
                      std::string fallback);
 
-  // Rejects every key that was not read: "<path>/<key>: unknown key".
+  // Rejects every key that was not read: "<path>/<key>: unknown key", with the nearest key the
+  // reader asked for: "/fluid/nuu: unknown key (did you mean \"nu\"?)".
   void finish() const;
 
  private:
@@ -62,6 +61,8 @@ class JsonReader {
   const nlohmann::json* value_;
   std::string path_;
   std::set<std::string, std::less<>> read_;
+  // Every key looked up, present or not: what a mistyped key is compared with.
+  mutable std::set<std::string, std::less<>> known_;
 };
 
 }  // namespace sph

@@ -14,6 +14,7 @@
 #include "sph/client/server_target.hpp"
 #include "sph/protocol/event_messages.hpp"
 #include "sph/protocol/job_messages.hpp"
+#include "sph/protocol/result_messages.hpp"
 #include "sph/protocol/session_messages.hpp"
 #include "sph/protocol/snapshot_messages.hpp"
 
@@ -43,6 +44,9 @@ class Client {
   protocol::JobStateResult remove(const std::string& job_id);  // job.delete
   std::vector<protocol::SnapshotEntry> snapshots(const std::string& job_id);
   protocol::SnapshotReadResult read_snapshot(const protocol::SnapshotReadParams& params);
+  // Every file of a job's results (result.list), and a chunk of one (result.read).
+  std::vector<protocol::ResultFile> results(const std::string& job_id);
+  protocol::SnapshotReadResult read_result_file(const protocol::ResultReadParams& params);
 
   const ClientOptions& options() const { return options_; }
 

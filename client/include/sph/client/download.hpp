@@ -10,6 +10,7 @@
 
 #include "sph/client/client.hpp"
 #include "sph/client/errors.hpp"
+#include "sph/protocol/result_messages.hpp"
 #include "sph/protocol/snapshot_messages.hpp"
 
 namespace sph::client {
@@ -48,5 +49,10 @@ DownloadResult download_snapshot(Client& client, const std::string& job_id,
                                  const protocol::SnapshotEntry& entry,
                                  const std::filesystem::path& path,
                                  const DownloadOptions& options = {});
+
+// The same for any result file (result.list, result.read); creates the folders above `path`.
+DownloadResult download_result(Client& client, const std::string& job_id,
+                               const protocol::ResultFile& file, const std::filesystem::path& path,
+                               const DownloadOptions& options = {});
 
 }  // namespace sph::client

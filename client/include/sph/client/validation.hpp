@@ -27,12 +27,17 @@ struct CaseOutcome {
   std::string job_id;
   protocol::JobState state = protocol::JobState::kQueued;
   std::optional<std::string> error;  // why the job failed
-  nlohmann::json summary;            // null unless the job succeeded
+  // Why the case never ran: the server refused it ("/dx: must be > 0") or could not be reached
+  // or followed. Such a case has no job (or an unfinished one) and fails.
+  std::optional<std::string> not_run;
+  nlohmann::json summary;  // null unless the job succeeded
   std::vector<Check> checks;
   std::vector<TimedSample> samples;
   double wall_s = 0.0;  // the run's own wall time (from its summary, else its last progress)
   // The job succeeded and every expectation holds.
   bool passed() const;
+  // "succeeded", "failed", ..., or "not run".
+  std::string state_text() const;
 };
 
 struct SuiteOutcome {
@@ -50,8 +55,9 @@ struct SuiteObserver {
 };
 
 // Submits every case (all of them first, so that several workers can share them out), then
-// follows each to its end. When the server refuses a case, the jobs already submitted are
-// cancelled and the RemoteError is thrown. ClientError when the server cannot be reached.
+// follows each to its end. A case the server refuses, or that cannot be submitted or followed
+// because the server cannot be reached, is recorded with `not_run` and the others still run:
+// the outcome always covers every case of the suite.
 SuiteOutcome run_suite(const ClientOptions& options, const Suite& suite,
                        const SuiteObserver& observer = {}, const ReconnectPolicy& policy = {});
 

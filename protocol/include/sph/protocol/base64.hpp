@@ -1,13 +1,12 @@
-// Base64 (RFC 4648, standard alphabet, padded): how snapshot bytes travel inside JSON.
+// Base64 (RFC 4648, standard alphabet, padded): how snapshot and result bytes travel inside
+// JSON. The one implementation is common/'s (OpenSSL); the protocol names it here.
 #pragma once
 
-#include <string>
-#include <string_view>
+#include "sph/base64.hpp"
 
 namespace sph::protocol {
 
-std::string base64_encode(std::string_view bytes);
-// Throws std::invalid_argument on a character outside the alphabet or a bad length/padding.
-std::string base64_decode(std::string_view text);
+using sph::base64_decode;
+using sph::base64_encode;
 
 }  // namespace sph::protocol

@@ -16,6 +16,8 @@ inline constexpr std::string_view kJobSubscribe = "job.subscribe";
 inline constexpr std::string_view kJobUnsubscribe = "job.unsubscribe";
 inline constexpr std::string_view kSnapshotList = "snapshot.list";
 inline constexpr std::string_view kSnapshotRead = "snapshot.read";
+inline constexpr std::string_view kResultList = "result.list";
+inline constexpr std::string_view kResultRead = "result.read";
 // Server -> client notification.
 inline constexpr std::string_view kJobEvent = "job.event";
 

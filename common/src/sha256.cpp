@@ -1,12 +1,22 @@
-#include "sph/client/sha256.hpp"
+#include "sph/sha256.hpp"
 
 #include <openssl/evp.h>
 
 #include <array>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 
-namespace sph::client {
+namespace sph {
+namespace {
+
+std::runtime_error unreadable(const std::filesystem::path& file) {
+  return std::runtime_error("cannot read " + file.string() +
+                            (errno != 0 ? std::string(": ") + std::strerror(errno) : ""));
+}
+
+}  // namespace
 
 void Sha256::Free::operator()(void* ctx) const {
   EVP_MD_CTX_free(static_cast<EVP_MD_CTX*>(ctx));
@@ -36,9 +46,16 @@ std::string Sha256::hex() {
   return out;
 }
 
+std::string sha256_hex(std::string_view bytes) {
+  Sha256 d;
+  d.update(bytes);
+  return d.hex();
+}
+
 void hash_file_prefix(Sha256& digest, const std::filesystem::path& file, std::uintmax_t limit) {
+  errno = 0;
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + file.string());
+  if (!in) throw unreadable(file);
   std::array<char, 1 << 16> block{};
   while (limit > 0 && in) {
     const auto want = static_cast<std::streamsize>(std::min<std::uintmax_t>(block.size(), limit));
@@ -50,4 +67,18 @@ void hash_file_prefix(Sha256& digest, const std::filesystem::path& file, std::ui
   if (limit > 0) throw std::runtime_error("cannot read all of " + file.string());
 }
 
-}  // namespace sph::client
+std::string sha256_file(const std::filesystem::path& file) {
+  Sha256 d;
+  errno = 0;
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw unreadable(file);
+  std::array<char, 1 << 16> block{};
+  while (in) {
+    in.read(block.data(), block.size());
+    d.update(std::string_view(block.data(), static_cast<std::size_t>(in.gcount())));
+  }
+  if (in.bad()) throw unreadable(file);
+  return d.hex();
+}
+
+}  // namespace sph

@@ -15,7 +15,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SPH_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (on in CI)" OFF)
-option(SPH_NATIVE "Optimise for the building machine's CPU (-march=native)" ON)
+option(SPH_NATIVE "-march=native: fastest here, but the binaries run only on CPUs like this one" OFF)
 option(SPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SPH_BUILD_TESTS "Build the tests" ON)
 option(SPH_BUILD_BENCH "Build the benchmarks" ON)
@@ -51,6 +51,8 @@ add_subdirectory(solver)
 add_subdirectory(protocol)
 add_subdirectory(server)
 add_subdirectory(client)
+
+include(cmake/Packaging.cmake)
 
 if(SPH_BUILD_TESTS)
   enable_testing()

@@ -1,6 +1,6 @@
 # Tests mirror the source folders. Labels: `unit` (fast, seconds), `physics` (whole-case runs,
 # Release), `service` (a real daemon on loopback), `ecosystem` (outputs opened by ParaView and
-# meshio).
+# meshio), `packaging` (cmake --install and the .deb, each running its sph-run).
 # `ctest -L unit` runs the fast ones.
 include(GoogleTest)
 
@@ -23,3 +23,4 @@ add_subdirectory(protocol)
 add_subdirectory(server)
 add_subdirectory(client)
 add_subdirectory(ecosystem)
+add_subdirectory(packaging)

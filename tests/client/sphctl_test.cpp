@@ -260,7 +260,8 @@ TEST(Sphctl, ExitCodes) {
   std::ofstream(dir.path() / "not.json") << "{ nope";
   r = sphctl({"submit", (dir.path() / "not.json").string()}, env);
   EXPECT_EQ(r.rc, 2);
-  EXPECT_NE(r.err.find("not.json: not JSON: line 1, column 4: syntax error"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not.json: not JSON: line 1, column 4: syntax error"), std::string::npos)
+      << r.err;
   EXPECT_EQ(r.err.find("json.exception"), std::string::npos) << "no library prefix: " << r.err;
   r = sphctl({"sumbit", good}, env);
   EXPECT_EQ(r.rc, 2);

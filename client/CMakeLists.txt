@@ -11,6 +11,7 @@ add_library(sph_client
   src/download.cpp
   src/endpoint.cpp
   src/errors.cpp
+  src/named_servers.cpp
   src/server_target.cpp
   src/subscription.cpp
   src/tcp_socket.cpp
@@ -19,7 +20,7 @@ add_library(sph::client ALIAS sph_client)
 target_include_directories(sph_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sph_client
   PUBLIC sph_protocol sph_json_paths nlohmann_json::nlohmann_json
-  PRIVATE sph_warnings)
+  PRIVATE sph_suggest sph_warnings)
 
 add_library(sph_client_tools
   src/live_view.cpp

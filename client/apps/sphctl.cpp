@@ -20,11 +20,14 @@
 namespace {
 
 constexpr const char* kFooter = R"(
-Global options (--server, --token, --json, --timeout) go before or after the subcommand.
+Global options (--server, --token, --context, --json, --timeout) go before or after the subcommand.
 
-Server and token, in this order: --server / --token, the environment (SPH_SERVER=HOST:PORT,
-SPH_TOKEN), the local daemon's files DIR/endpoint and DIR/token, where DIR is sphd's default data
-folder ($XDG_DATA_HOME/sph, else ~/.local/share/sph).
+Server and token, in this order: --server / --token, a named server (--context NAME, else
+SPH_CONTEXT), the environment (SPH_SERVER=HOST:PORT, SPH_TOKEN), the default named server, the
+local daemon's files DIR/endpoint and DIR/token, where DIR is sphd's default data folder
+($XDG_DATA_HOME/sph, else ~/.local/share/sph). Named servers live in
+$XDG_CONFIG_HOME/sph/servers.json (else ~/.config/sph/servers.json):
+  {"default": "lab", "servers": {"lab": {"server": "10.0.0.5:7878", "token_file": "/path"}}}
 
 Output: results on stdout, notes and errors on stderr; with --json, stdout holds JSON only
 (one document, or one event per line for watch).
@@ -41,7 +44,7 @@ Exit status:
 std::optional<std::string> unknown_command(int argc, char** argv, const CLI::App& app) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--server" || a == "--token" || a == "--timeout") {
+    if (a == "--server" || a == "--token" || a == "--timeout" || a == "--context") {
       ++i;
       continue;
     }
@@ -67,6 +70,9 @@ int main(int argc, char** argv) {
   app.fallthrough();  // global options after the subcommand too
   app.add_option("--server", ctx.options.server, "HOST:PORT of sphd (else SPH_SERVER, else local)");
   app.add_option("--token", ctx.options.token, "The server's token (else SPH_TOKEN, else local)");
+  app.add_option(
+      "--context", ctx.options.context,
+      "A named server of ~/.config/sph/servers.json (else SPH_CONTEXT, else its default)");
   app.add_flag("--json", ctx.options.json, "Machine output on stdout: JSON (NDJSON for watch)");
   app.add_option("--timeout", ctx.options.timeout_s, "Seconds to wait for each reply")
       ->check(CLI::PositiveNumber)

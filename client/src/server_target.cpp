@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "sph/client/errors.hpp"
+#include "sph/client/named_servers.hpp"
 
 namespace sph::client {
 namespace {
@@ -27,8 +28,9 @@ std::string trim(std::string s) {
 }  // namespace
 
 Environment Environment::current() {
-  return Environment{getenv_nonempty("SPH_SERVER"), getenv_nonempty("SPH_TOKEN"),
-                     getenv_nonempty("XDG_DATA_HOME"), getenv_nonempty("HOME")};
+  return Environment{getenv_nonempty("SPH_SERVER"),    getenv_nonempty("SPH_TOKEN"),
+                     getenv_nonempty("XDG_DATA_HOME"), getenv_nonempty("HOME"),
+                     getenv_nonempty("SPH_CONTEXT"),   getenv_nonempty("XDG_CONFIG_HOME")};
 }
 
 std::filesystem::path default_data_dir(const Environment& env) {
@@ -71,11 +73,26 @@ std::string ServerTarget::describe() const {
 }
 
 ServerTarget resolve_target(const std::optional<std::string>& server,
-                            const std::optional<std::string>& token, const Environment& env) {
+                            const std::optional<std::string>& token, const Environment& env,
+                            const std::optional<std::string>& context) {
   ServerTarget t;
   const auto dir = default_data_dir(env);
-  if (server && !server->empty()) {
+  const bool flag_server = server && !server->empty();
+  // A named server: asked for by name, else the file's default unless SPH_SERVER says otherwise.
+  std::optional<NamedServer> named;
+  const auto name = context && !context->empty() ? context : env.sph_context;
+  if (name || (!flag_server && !env.sph_server)) {
+    const NamedServers all = load_named_servers(named_servers_file(env));
+    if (name) {
+      named = all.at(*name);
+    } else if (all.default_name) {
+      named = all.at(*all.default_name);
+    }
+  }
+  if (flag_server) {
     t.address = parse_endpoint(*server);
+  } else if (named) {
+    t.address = parse_endpoint(named->server);
   } else if (env.sph_server) {
     t.address = parse_endpoint(*env.sph_server);
   } else {
@@ -83,6 +100,10 @@ ServerTarget resolve_target(const std::optional<std::string>& server,
   }
   if (token && !token->empty()) {
     t.token = *token;
+  } else if (named && named->token) {
+    t.token = *named->token;
+  } else if (named && named->token_file) {
+    t.token = read_first_line(*named->token_file);
   } else if (env.sph_token) {
     t.token = *env.sph_token;
   } else {

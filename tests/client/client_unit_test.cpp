@@ -71,6 +71,55 @@ TEST(ServerTarget, FlagsBeatTheEnvironmentWhichBeatsTheLocalDaemonsFiles) {
   EXPECT_THROW(no_daemon.endpoint(), ConnectionError) << "no endpoint file: no local daemon";
 }
 
+TEST(ServerTarget, NamedServersByContextThenTheEnvironmentThenTheirDefault) {
+  test::TempDir dir;
+  const auto conf = dir.path() / "config" / "sph";
+  std::filesystem::create_directories(conf);
+  std::ofstream(dir.path() / "lab.token") << "lab-token\n";
+  std::ofstream(conf / "servers.json") << json{
+      {"default", "lab"},
+      {"servers",
+       {{"lab", {{"server", "10.0.0.5:7878"}, {"token_file", (dir.path() / "lab.token").string()}}},
+        {"laptop", {{"server", "127.0.0.1:7000"}, {"token", "laptop-token"}}}}}};
+  Environment env;
+  env.home = "/nonexistent";
+  env.xdg_config_home = (dir.path() / "config").string();
+
+  auto by_default = resolve_target(std::nullopt, std::nullopt, env);
+  EXPECT_EQ(by_default.endpoint(), (Endpoint{"10.0.0.5", 7878}));
+  EXPECT_EQ(by_default.token, "lab-token") << "read from its token_file";
+  auto named = resolve_target(std::nullopt, std::nullopt, env, "laptop");
+  EXPECT_EQ(named.endpoint(), (Endpoint{"127.0.0.1", 7000}));
+  EXPECT_EQ(named.token, "laptop-token");
+  env.sph_context = "laptop";
+  EXPECT_EQ(resolve_target(std::nullopt, std::nullopt, env).endpoint().port, 7000);
+  env.sph_context.reset();
+  env.sph_server = "10.0.0.1:1";
+  env.sph_token = "env-token";
+  EXPECT_EQ(resolve_target(std::nullopt, std::nullopt, env).token, "env-token")
+      << "SPH_SERVER beats the default";
+  EXPECT_EQ(resolve_target(std::nullopt, std::nullopt, env, "lab").token, "lab-token")
+      << "a name asked for beats SPH_SERVER";
+  EXPECT_EQ(resolve_target("10.0.0.2:2", "flag", env, "lab").endpoint().port, 2)
+      << "--server beats everything";
+  try {
+    resolve_target(std::nullopt, std::nullopt, env, "labb");
+    FAIL() << "an unknown name was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "no server named \"labb\" (did you mean \"lab\"?)");
+  }
+  std::ofstream(conf / "servers.json") << R"({"servers": {"x": {"sever": "h:1", "token": "t"}}})";
+  try {
+    resolve_target(std::nullopt, std::nullopt, env, "x");
+    FAIL() << "a misspelt member was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("/servers/x/sever: unknown member (did you mean "
+                                         "\"server\"?)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(JsonPaths, SetsAndFindsDottedPaths) {
   json doc = {{"dx", 0.02}, {"domain", {{"max", {1.0, 1.0}}}}};
   apply_override(doc, "dx=0.05");

@@ -41,7 +41,8 @@ client::ClientOptions Context::client_options() const {
   try {
     o.target = client::resolve_target(
         options.server.empty() ? std::nullopt : std::optional<std::string>(options.server),
-        options.token.empty() ? std::nullopt : std::optional<std::string>(options.token), env_);
+        options.token.empty() ? std::nullopt : std::optional<std::string>(options.token), env_,
+        options.context.empty() ? std::nullopt : std::optional<std::string>(options.context));
   } catch (const std::invalid_argument& e) {
     throw CliError(kExitUsage, e.what());
   }

@@ -13,8 +13,9 @@
 namespace sph::ctl {
 
 struct GlobalOptions {
-  std::string server;  // empty: SPH_SERVER, else the local daemon's endpoint file
-  std::string token;   // empty: SPH_TOKEN, else the local daemon's token file
+  std::string server;   // empty: SPH_SERVER, else the local daemon's endpoint file
+  std::string token;    // empty: SPH_TOKEN, else the local daemon's token file
+  std::string context;  // a named server (servers.json); empty: SPH_CONTEXT, else the default
   bool json = false;
   double timeout_s = 30.0;  // per request
   double connect_timeout_s = 5.0;

@@ -14,10 +14,12 @@ namespace sph::client {
 
 // The environment variables the client reads, as values (tests pass their own).
 struct Environment {
-  std::optional<std::string> sph_server;     // SPH_SERVER
-  std::optional<std::string> sph_token;      // SPH_TOKEN
-  std::optional<std::string> xdg_data_home;  // XDG_DATA_HOME
-  std::optional<std::string> home;           // HOME
+  std::optional<std::string> sph_server;       // SPH_SERVER
+  std::optional<std::string> sph_token;        // SPH_TOKEN
+  std::optional<std::string> xdg_data_home;    // XDG_DATA_HOME
+  std::optional<std::string> home;             // HOME
+  std::optional<std::string> sph_context;      // SPH_CONTEXT: a named server
+  std::optional<std::string> xdg_config_home;  // XDG_CONFIG_HOME: where servers.json is
   static Environment current();
   bool operator==(const Environment&) const = default;
 };
@@ -38,11 +40,14 @@ struct ServerTarget {
   bool operator==(const ServerTarget&) const = default;
 };
 
-// The target from the command line's --server and --token (when given), else the environment,
-// else the local daemon's files. Throws std::invalid_argument for a malformed address and
-// ConnectionError when no token can be found.
+// The target from the command line's --server and --token (when given), else the named server
+// `context` (--context) or SPH_CONTEXT, else SPH_SERVER and SPH_TOKEN, else the named servers'
+// default (named_servers.hpp), else the local daemon's files. Throws std::invalid_argument for a
+// malformed address, an unknown name or a bad servers file, and ConnectionError when no token can
+// be found.
 ServerTarget resolve_target(const std::optional<std::string>& server,
-                            const std::optional<std::string>& token, const Environment& env);
+                            const std::optional<std::string>& token, const Environment& env,
+                            const std::optional<std::string>& context = std::nullopt);
 
 // The first line of a file, without surrounding blanks. Throws ConnectionError.
 std::string read_first_line(const std::filesystem::path& file);

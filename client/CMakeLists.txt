@@ -20,7 +20,7 @@ add_library(sph::client ALIAS sph_client)
 target_include_directories(sph_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sph_client
   PUBLIC sph_protocol sph_json_paths nlohmann_json::nlohmann_json
-  PRIVATE sph_suggest sph_warnings)
+  PRIVATE sph_text sph_warnings)
 
 add_library(sph_client_tools
   src/live_view.cpp
@@ -32,7 +32,7 @@ add_library(sph_client_tools
 )
 target_include_directories(sph_client_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sph_client_tools
-  PUBLIC sph_client sph_protocol
+  PUBLIC sph_client sph_protocol sph_text
   PRIVATE sph_warnings PkgConfig::CAIRO)
 
 add_executable(sphctl
@@ -44,5 +44,5 @@ add_executable(sphctl
   apps/commands/watch.cpp
 )
 target_include_directories(sphctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/apps)
-target_link_libraries(sphctl PRIVATE sph_client sph_client_tools sph_suggest sph_version sph_warnings
+target_link_libraries(sphctl PRIVATE sph_client sph_client_tools sph_text sph_version sph_warnings
   CLI11::CLI11)

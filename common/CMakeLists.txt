@@ -11,10 +11,11 @@ configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/sph/version.hp
 add_library(sph_version INTERFACE)
 target_include_directories(sph_version INTERFACE ${CMAKE_CURRENT_BINARY_DIR}/include)
 
-# "Did you mean ...?" for mistyped subcommands and case keys (edit distance).
-add_library(sph_suggest src/suggest.cpp)
-target_include_directories(sph_suggest PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sph_suggest PRIVATE sph_warnings)
+# "Did you mean ...?" for mistyped subcommands and case keys (edit distance), and the one
+# progress bar and duration format of sph-run and sphctl.
+add_library(sph_text src/suggest.cpp src/progress.cpp)
+target_include_directories(sph_text PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sph_text PRIVATE sph_warnings)
 
 # SHA-256 and base64 through OpenSSL (libcrypto), once for the protocol, the server and the client.
 find_package(OpenSSL REQUIRED)

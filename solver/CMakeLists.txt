@@ -37,7 +37,8 @@ target_include_directories(sph_solver SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HD
 target_compile_definitions(sph_solver PRIVATE ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})
 target_link_libraries(sph_solver
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX fmt::fmt sph_json_paths
-  PRIVATE sph_suggest sph_warnings spdlog::spdlog ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})
+  PRIVATE sph_text sph_warnings spdlog::spdlog ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})
 
 add_executable(sph-run apps/sph_run.cpp apps/progress_printer.cpp)
-target_link_libraries(sph-run PRIVATE sph_solver sph_version sph_warnings CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(sph-run PRIVATE sph_solver sph_text sph_version sph_warnings CLI11::CLI11
+  spdlog::spdlog)

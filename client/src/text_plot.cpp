@@ -14,17 +14,6 @@ constexpr std::array<const char*, 9> kBlocks = {" ", "▁", "▂", "▃", "▄",
 
 }  // namespace
 
-std::string progress_bar(double fraction, int width) {
-  const int inner = std::max(width - 2, 1);
-  const double f = std::isfinite(fraction) ? std::clamp(fraction, 0.0, 1.0) : 0.0;
-  const int filled = static_cast<int>(std::lround(f * inner));
-  std::string bar = "[";  // appended: g++ 12 warns falsely on "literal" + std::string&&
-  bar.append(static_cast<std::size_t>(filled), '#');
-  bar.append(static_cast<std::size_t>(inner - filled), '-');
-  bar += ']';
-  return bar;
-}
-
 std::vector<std::string> text_plot(const std::vector<double>& values, int width, int height) {
   height = std::max(height, 1);
   const std::size_t n =
@@ -56,22 +45,6 @@ std::vector<std::string> text_plot(const std::vector<double>& values, int width,
 
 std::string sparkline(const std::vector<double>& values, int width) {
   return text_plot(values, width, 1).front();
-}
-
-std::string format_duration(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "?";
-  char buf[64];
-  const auto s = static_cast<long long>(std::lround(seconds));
-  if (seconds < 9.95) {
-    std::snprintf(buf, sizeof buf, "%.1f s", seconds);
-  } else if (s < 60) {
-    std::snprintf(buf, sizeof buf, "%lld s", s);
-  } else if (s < 3600) {
-    std::snprintf(buf, sizeof buf, "%lld min %02lld s", s / 60, s % 60);
-  } else {
-    std::snprintf(buf, sizeof buf, "%lld h %02lld min", s / 3600, (s % 3600) / 60);
-  }
-  return buf;
 }
 
 std::string format_bytes(double bytes) {

@@ -20,6 +20,14 @@ run_installed() {  # PREFIX: sph-run --version, then a short Taylor–Green run
   [ -s "$out/summary.json" ] || fail "the installed sph-run wrote no summary.json"
   [ -f "$out/snapshots/snapshots.xmf" ] || fail "the installed sph-run wrote no snapshots.xmf"
   echo "ok   $prefix/bin/sph-run ran $prefix/share/sph/cases/taylor_green.json"
+  # Errors a user can act on: why a file cannot be read, the key a typo meant.
+  local err rc=0
+  err=$("$prefix/bin/sph-run" "$scratch/missing.json" --out "$out-x" 2>&1) && fail "a missing case ran"
+  grep -q "missing.json: cannot read it: No such file or directory" <<<"$err" || fail "sph-run: $err"
+  err=$("$prefix/bin/sph-run" "$prefix/share/sph/cases/taylor_green.json" --out "$out-x" \
+    --set end_tmie=1 2>&1) || rc=$?
+  [ "$rc" = 2 ] || fail "sph-run with a mistyped key exited $rc"
+  grep -q '/end_tmie: unknown key (did you mean "end_time"?)' <<<"$err" || fail "sph-run: $err"
 }
 
 # 1. cmake --install

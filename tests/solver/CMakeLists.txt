@@ -1,5 +1,6 @@
 sph_add_test(solver_unit_tests LABELS unit
   SOURCES
+    case_docs_test.cpp
     case_test.cpp
     coefficients_test.cpp
     kernel_test.cpp

@@ -15,9 +15,9 @@
 
 #include "bench_case.hpp"
 #include "bench_table.hpp"
-#include "plot.hpp"
 #include "sph/case.hpp"
 #include "sph/json_paths.hpp"
+#include "sph/plot.hpp"
 #include "sph/scene.hpp"
 #include "sph/simulation.hpp"
 
@@ -123,19 +123,19 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(o.out);
     table.write_csv(o.out / "cylinder_re100.csv");
 
-    sph::bench::Plot plot{"Cylinder, Re = 100: C_D (upper) and C_L (lower), references' band",
-                          "t U / D",
-                          "C_D, C_L",
-                          {}};
+    sph::Figure plot{"Cylinder, Re = 100: C_D (upper) and C_L (lower), references' band",
+                     "t U / D",
+                     "C_D, C_L",
+                     {}};
     const std::array<std::array<double, 3>, 4> colours = {
         {{0.85, 0.4, 0.1}, {0.1, 0.5, 0.2}, {0.1, 0.3, 0.8}, {0.5, 0.1, 0.6}}};
     double t_end = 0.0;
     for (std::size_t k = 0; k < runs.size(); ++k) {
       const auto& c = colours[k % colours.size()];
-      sph::bench::Series cd{fmt::format("C_D, D/dx = {}", runs[k].resolution), runs[k].t,
-                            runs[k].cd, false, c};
-      sph::bench::Series cl{fmt::format("C_L, D/dx = {}", runs[k].resolution), runs[k].t,
-                            runs[k].cl, false, c};
+      sph::PlotSeries cd{fmt::format("C_D, D/dx = {}", runs[k].resolution), runs[k].t, runs[k].cd,
+                         false, c};
+      sph::PlotSeries cl{fmt::format("C_L, D/dx = {}", runs[k].resolution), runs[k].t, runs[k].cl,
+                         false, c};
       plot.series.push_back(std::move(cd));
       plot.series.push_back(std::move(cl));
       if (!runs[k].t.empty()) t_end = std::max(t_end, runs[k].t.back());
@@ -146,9 +146,9 @@ int main(int argc, char** argv) {
                              {0.0, t_end},
                              {v, v},
                              false,
-                             {0.3, 0.3, 0.3}});
+                             std::array{0.3, 0.3, 0.3}});
     }
-    sph::bench::write_png(plot, o.out / "cylinder_re100.png");
+    sph::write_plot(plot, o.out / "cylinder_re100.png", 900, 560);
     fmt::print("wrote {} and {}\n", (o.out / "cylinder_re100.csv").string(),
                (o.out / "cylinder_re100.png").string());
   } catch (const std::exception& e) {

@@ -18,9 +18,9 @@
 #include <sstream>
 
 #include "bench_case.hpp"
-#include "plot.hpp"
 #include "sph/case.hpp"
 #include "sph/csv_file.hpp"
+#include "sph/plot.hpp"
 #include "sph/scene.hpp"
 #include "sph/simulation.hpp"
 
@@ -170,30 +170,30 @@ void convergence(const Options& o) {
       o.resolutions[o.resolutions.size() - 2], o.resolutions.back(), 100.0 * change_sum / m,
       100.0 * change_max);
 
-  sph::bench::Plot plot{
+  sph::Figure plot{
       "Dam break: surge front (Martin & Moyce 1952, n^2 = 2)", "T = t sqrt(2g/a)", "Z = x / a", {}};
   const std::array<std::array<double, 3>, 4> colours = {
       {{0.85, 0.4, 0.1}, {0.1, 0.5, 0.2}, {0.1, 0.3, 0.8}, {0.5, 0.1, 0.6}}};
   for (std::size_t k = 0; k < runs.size(); ++k) {
-    sph::bench::Series s{fmt::format("SPH, a/dx = {}", o.resolutions[k]),
-                         {},
-                         {},
-                         false,
-                         colours[k % colours.size()]};
+    sph::PlotSeries s{fmt::format("SPH, a/dx = {}", o.resolutions[k]),
+                      {},
+                      {},
+                      false,
+                      colours[k % colours.size()]};
     for (std::size_t q = 0; q < runs[k].t.size(); ++q) {
       s.x.push_back(runs[k].t[q] * tscale);
       s.y.push_back(runs[k].probes.at("front")[q] / a);
     }
     plot.series.push_back(std::move(s));
   }
-  sph::bench::Series mm{"Martin & Moyce 1952", {}, {}, true, {0, 0, 0}};
+  sph::PlotSeries mm{"Martin & Moyce 1952", {}, {}, true, std::array{0.0, 0.0, 0.0}};
   for (const auto& [T, Z] : ref) {
     if (T > 3.6) continue;
     mm.x.push_back(T);
     mm.y.push_back(Z);
   }
   plot.series.push_back(std::move(mm));
-  sph::bench::write_png(plot, o.out / "dam_break_front.png");
+  sph::write_plot(plot, o.out / "dam_break_front.png", 900, 560);
   fmt::print("wrote {} and {}\n", (o.out / "dam_break_convergence.csv").string(),
              (o.out / "dam_break_front.png").string());
 }
@@ -264,17 +264,14 @@ void buchner(const Options& o) {
   sph::CsvFile csv(o.out / "buchner_wall_pressure.csv",
                    {"t_sqrt_g_over_H", "p_over_rho_g_H", "running_mean"});
   for (std::size_t k = 0; k < T.size(); ++k) csv.write_row({T[k], P[k], F[k]});
-  sph::bench::Plot plot{"Dam break (Buchner 2002): pressure on the right wall at y = 0.2 H",
-                        "t sqrt(g/H)",
-                        "p / (rho g H)",
-                        {}};
-  plot.series.push_back({"SPH, H/dx = " + fmt::format("{:.0f}", H / base["dx"].get<double>()),
-                         T,
-                         P,
-                         false,
-                         {0.6, 0.7, 0.95}});
-  plot.series.push_back({"running mean over 0.1", T, F, false, {0.8, 0.1, 0.1}});
-  sph::bench::write_png(plot, o.out / "buchner_wall_pressure.png");
+  sph::Figure plot{"Dam break (Buchner 2002): pressure on the right wall at y = 0.2 H",
+                   "t sqrt(g/H)",
+                   "p / (rho g H)",
+                   {}};
+  plot.series.push_back({"SPH, H/dx = " + fmt::format("{:.0f}", H / base["dx"].get<double>()), T, P,
+                         false, std::array{0.6, 0.7, 0.95}});
+  plot.series.push_back({"running mean over 0.1", T, F, false, std::array{0.8, 0.1, 0.1}});
+  sph::write_plot(plot, o.out / "buchner_wall_pressure.png", 900, 560);
   fmt::print("front reaches the wall (p > 0.05 rho g H) at t sqrt(g/H) = {:.3f}\n",
              arrival < T.size() ? T[arrival] : std::nan(""));
   fmt::print(

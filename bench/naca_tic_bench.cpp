@@ -12,8 +12,8 @@
 #include "bench_case.hpp"
 #include "bench_table.hpp"
 #include "particle_picture.hpp"
-#include "plot.hpp"
 #include "sph/case.hpp"
+#include "sph/plot.hpp"
 #include "sph/scene.hpp"
 #include "sph/simulation.hpp"
 #include "sph/snapshot_writer.hpp"
@@ -135,11 +135,10 @@ int main(int argc, char** argv) {
     history.add_row({sph::bench::Table::number(on.t[k]), sph::bench::Table::number(on.voids[k]),
                      sph::bench::Table::number(off.voids[k])});
   history.write_csv(fs::path(out) / "naca_void_fraction.csv");
-  sph::bench::Plot plot{
-      "NACA0010, Re = 10 000, alpha = 30 deg: voids", "t U/c", "void fraction", {}};
-  plot.series.push_back({"TIC on", on.t, on.voids, false, {0.1, 0.3, 0.8}});
-  plot.series.push_back({"TIC off", off.t, off.voids, false, {0.8, 0.1, 0.1}});
-  sph::bench::write_png(plot, fs::path(out) / "naca_void_fraction.png");
+  sph::Figure plot{"NACA0010, Re = 10 000, alpha = 30 deg: voids", "t U/c", "void fraction", {}};
+  plot.series.push_back({"TIC on", on.t, on.voids, false, std::array{0.1, 0.3, 0.8}});
+  plot.series.push_back({"TIC off", off.t, off.voids, false, std::array{0.8, 0.1, 0.1}});
+  sph::write_plot(plot, fs::path(out) / "naca_void_fraction.png", 900, 560);
   fmt::print(
       "wrote {0}/naca_tic.csv, {0}/naca_void_fraction.csv and .png, "
       "{0}/naca_tic_on_vorticity.png, {0}/naca_tic_off_vorticity.png\n",

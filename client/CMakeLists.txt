@@ -2,9 +2,6 @@
 # streams and downloads; sph_client_tools: what sphctl draws and writes: the live view,
 # validation suites, reports), then the sphctl command line. Links the protocol only, never the
 # server or the solver.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-
 add_library(sph_client
   src/client.cpp
   src/connection.cpp
@@ -26,14 +23,13 @@ add_library(sph_client_tools
   src/live_view.cpp
   src/report.cpp
   src/suite.cpp
-  src/plot.cpp
   src/text_plot.cpp
   src/validation.cpp
 )
 target_include_directories(sph_client_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sph_client_tools
-  PUBLIC sph_client sph_protocol sph_text
-  PRIVATE sph_warnings PkgConfig::CAIRO)
+  PUBLIC sph_client sph_protocol sph_text sph_plot
+  PRIVATE sph_warnings)
 
 add_executable(sphctl
   apps/sphctl.cpp

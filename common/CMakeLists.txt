@@ -22,3 +22,10 @@ find_package(OpenSSL REQUIRED)
 add_library(sph_crypto src/sha256.cpp src/base64.cpp)
 target_include_directories(sph_crypto PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sph_crypto PRIVATE OpenSSL::Crypto sph_warnings)
+
+# The one plot module (Cairo: SVG and PNG) of validation reports and benchmarks.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+add_library(sph_plot src/plot.cpp)
+target_include_directories(sph_plot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sph_plot PRIVATE PkgConfig::CAIRO sph_warnings)

@@ -132,8 +132,9 @@ TEST(CaseDocs, EachExampleIsJsonOfTheDocumentedKind) {
       EXPECT_TRUE(v.is_string()) << path;
     } else {  // a choice: "a", "b"
       ASSERT_TRUE(v.is_string()) << path;
-      EXPECT_NE(t.find("\"" + v.get<std::string>() + "\""), std::string::npos)
-          << path << ": " << v << " is not one of " << t;
+      std::string quoted = "\"";  // appended: g++ 12 warns falsely on "literal" + std::string&&
+      quoted.append(v.get<std::string>()).append("\"");
+      EXPECT_NE(t.find(quoted), std::string::npos) << path << ": " << v << " is not one of " << t;
     }
   }
 }

@@ -1,4 +1,4 @@
-#include "sph/client/plot.hpp"
+#include "sph/plot.hpp"
 
 #include <cairo-svg.h>
 #include <cairo.h>
@@ -11,7 +11,7 @@
 #include <memory>
 #include <stdexcept>
 
-namespace sph::client {
+namespace sph {
 namespace {
 
 // Line colours (the Tableau 10 palette), cycled.
@@ -157,10 +157,18 @@ void draw(cairo_t* cr, const Figure& figure, int width, int height) {
   cairo_set_line_width(cr, 1.8);
   for (std::size_t i = 0; i < figure.series.size(); ++i) {
     const auto& s = figure.series[i];
-    const auto& c = kColours[i % kColours.size()];
+    const auto c = s.rgb.value_or(kColours[i % kColours.size()]);
     cairo_set_source_rgb(cr, c[0], c[1], c[2]);
-    bool pen = false;
     const std::size_t n = std::min(s.x.size(), s.y.size());
+    if (s.markers) {
+      for (std::size_t k = 0; k < n; ++k) {
+        if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
+        cairo_arc(cr, px(s.x[k]), py(s.y[k]), 3.0, 0, 2 * M_PI);
+        cairo_fill(cr);
+      }
+      continue;
+    }
+    bool pen = false;
     for (std::size_t k = 0; k < n; ++k) {
       if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) {
         pen = false;
@@ -191,7 +199,9 @@ void draw(cairo_t* cr, const Figure& figure, int width, int height) {
     label_width = std::max(label_width, ext.x_advance);
     ++entries;
   };
-  for (const auto& series : figure.series) measure(series.label);
+  for (const auto& series : figure.series) {
+    if (!series.label.empty()) measure(series.label);
+  }
   for (const auto& b : figure.bands) {
     if (!b.label.empty()) measure(b.label);
   }
@@ -202,12 +212,18 @@ void draw(cairo_t* cr, const Figure& figure, int width, int height) {
   cairo_fill(cr);
   double ly = top + 20;
   for (std::size_t i = 0; i < figure.series.size(); ++i) {
-    const auto& c = kColours[i % kColours.size()];
+    const auto& s = figure.series[i];
+    if (s.label.empty()) continue;
+    const auto c = s.rgb.value_or(kColours[i % kColours.size()]);
     cairo_set_source_rgb(cr, c[0], c[1], c[2]);
-    cairo_rectangle(cr, lx + 6, ly - 5, 18, 3);
+    if (s.markers) {
+      cairo_arc(cr, lx + 15, ly - 4, 3.0, 0, 2 * M_PI);
+    } else {
+      cairo_rectangle(cr, lx + 6, ly - 5, 18, 3);
+    }
     cairo_fill(cr);
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-    text(cr, lx + 30, ly, figure.series[i].label);
+    text(cr, lx + 30, ly, s.label);
     ly += 16;
   }
   for (const auto& b : figure.bands) {
@@ -246,4 +262,4 @@ void write_plot(const Figure& figure, const std::filesystem::path& path, int wid
   }
 }
 
-}  // namespace sph::client
+}  // namespace sph

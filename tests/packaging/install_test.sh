@@ -12,7 +12,7 @@ fail() { echo "FAIL: $*"; exit 1; }
 
 run_installed() {  # PREFIX: sph-run --version, then a short Taylor–Green run
   local prefix=$1 out=$scratch/run-$(basename "$1")
-  "$prefix/bin/sph-run" --version | grep -qx "sph-run [0-9.]*" || fail "$prefix/bin/sph-run --version"
+  [[ $("$prefix/bin/sph-run" --version) =~ ^sph-run\ [0-9.]+$ ]] || fail "$prefix/bin/sph-run --version"
   "$prefix/bin/sphd" --version >/dev/null || fail "sphd --version"
   "$prefix/bin/sphctl" --version >/dev/null || fail "sphctl --version"
   "$prefix/bin/sph-run" "$prefix/share/sph/cases/taylor_green.json" --out "$out" \
@@ -49,7 +49,8 @@ command -v dpkg-deb >/dev/null || { echo "dpkg-deb is not installed: skipped"; e
   { tail -n 20 "$scratch/cpack.log"; fail "cpack -G DEB"; }
 deb=$(ls "$scratch"/deb/*.deb | head -n 1)
 [ -n "$deb" ] || fail "cpack made no .deb"
-dpkg-deb -I "$deb" | grep -q "Depends:.*libhdf5" || fail "$deb does not depend on the HDF5 library"
+info=$(dpkg-deb -I "$deb")  # not piped into grep -q: with pipefail its early exit would fail it
+grep -q "Depends:.*libhdf5" <<<"$info" || fail "$deb does not depend on the HDF5 library"
 root=$scratch/root
 dpkg-deb -x "$deb" "$root"
 for f in usr/bin/sphd usr/bin/sphctl usr/bin/sph-run usr/lib/systemd/system/sphd.service \

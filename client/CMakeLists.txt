@@ -4,8 +4,6 @@
 # server or the solver.
 find_package(Boost 1.74 REQUIRED)
 find_package(OpenSSL REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 add_library(sph_client
   src/client.cpp
@@ -13,8 +11,8 @@ add_library(sph_client
   src/download.cpp
   src/endpoint.cpp
   src/errors.cpp
+  src/named_servers.cpp
   src/server_target.cpp
-  src/sha256.cpp
   src/subscription.cpp
   src/tcp_socket.cpp
 )
@@ -22,20 +20,19 @@ add_library(sph::client ALIAS sph_client)
 target_include_directories(sph_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sph_client
   PUBLIC sph_protocol sph_json_paths nlohmann_json::nlohmann_json
-  PRIVATE sph_warnings Boost::headers OpenSSL::SSL OpenSSL::Crypto)
+  PRIVATE sph_text sph_warnings Boost::headers OpenSSL::SSL OpenSSL::Crypto)
 
 add_library(sph_client_tools
   src/live_view.cpp
   src/report.cpp
   src/suite.cpp
-  src/plot.cpp
   src/text_plot.cpp
   src/validation.cpp
 )
 target_include_directories(sph_client_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sph_client_tools
-  PUBLIC sph_client sph_protocol
-  PRIVATE sph_warnings PkgConfig::CAIRO)
+  PUBLIC sph_client sph_protocol sph_text sph_plot
+  PRIVATE sph_warnings)
 
 add_executable(sphctl
   apps/sphctl.cpp
@@ -46,4 +43,5 @@ add_executable(sphctl
   apps/commands/watch.cpp
 )
 target_include_directories(sphctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/apps)
-target_link_libraries(sphctl PRIVATE sph_client sph_client_tools sph_warnings CLI11::CLI11)
+target_link_libraries(sphctl PRIVATE sph_client sph_client_tools sph_text sph_version sph_warnings
+  CLI11::CLI11)

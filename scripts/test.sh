@@ -1,12 +1,18 @@
 #!/usr/bin/env bash
-# Installs and builds what the tests need (and the browser the dashboard test drives), then runs the whole suite (unit, physics, service).
-# Usage: scripts/test.sh [ctest options, e.g. -L unit]
+# Installs and builds what the tests need, then runs the whole suite (unit, physics, service,
+# ecosystem, browser). Usage: scripts/test.sh [ctest options, e.g. -L unit]
+# Beyond scripts/setup.sh (the main job's packages): the `ecosystem` tests open a run in ParaView
+# and meshio (about 600 MB, ParaView most of it), the dashboard's test drives headless Chromium,
+# and the Python client's tests run under pytest. Those packages are installed here only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# What only the tests need: a headless browser for the dashboard's test, pytest for the Python
-# client's (Debian packages; scripts/setup.sh for the main job does not install them).
-TEST_PACKAGES=(chromium chromium-driver python3-selenium python3-pytest)
+TEST_PACKAGES=(
+  paraview python3-paraview python3-h5py python3-meshio python3-numpy
+  xvfb libgl1-mesa-dri libglx-mesa0
+  dpkg-dev file
+  chromium chromium-driver python3-selenium python3-pytest
+)
 missing=()
 for p in "${TEST_PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

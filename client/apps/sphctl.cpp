@@ -5,6 +5,8 @@
 
 #include <csignal>
 #include <iostream>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "commands/commands.hpp"
@@ -12,15 +14,20 @@
 #include "commands/exit_codes.hpp"
 #include "sph/client/errors.hpp"
 #include "sph/protocol/jsonrpc.hpp"
+#include "sph/suggest.hpp"
+#include "sph/version.hpp"
 
 namespace {
 
 constexpr const char* kFooter = R"(
-Global options (--server, --token, --json, --timeout) go before or after the subcommand.
+Global options (--server, --token, --context, --json, --timeout) go before or after the subcommand.
 
-Server and token, in this order: --server / --token, the environment (SPH_SERVER=HOST:PORT,
-SPH_TOKEN), the local daemon's files DIR/endpoint and DIR/token, where DIR is sphd's default data
-folder ($XDG_DATA_HOME/sph, else ~/.local/share/sph).
+Server and token, in this order: --server / --token, a named server (--context NAME, else
+SPH_CONTEXT), the environment (SPH_SERVER=HOST:PORT, SPH_TOKEN), the default named server, the
+local daemon's files DIR/endpoint and DIR/token, where DIR is sphd's default data folder
+($XDG_DATA_HOME/sph, else ~/.local/share/sph). Named servers live in
+$XDG_CONFIG_HOME/sph/servers.json (else ~/.config/sph/servers.json):
+  {"default": "lab", "servers": {"lab": {"server": "10.0.0.5:7878", "token_file": "/path"}}}
 
 TLS: always to a remote address, to a loopback one with --tls, and to the local daemon when it
 speaks TLS. The server is verified by --tls-fingerprint (SPH_TLS_FINGERPRINT), else --tls-ca
@@ -36,6 +43,24 @@ Exit status:
   3  cannot reach or authenticate to the server
   4  not found: no such job (or snapshot))";
 
+// The command word of a command line that CLI11 refused, when it names no subcommand: the first
+// argument that is neither an option nor the value of a global option.
+std::optional<std::string> unknown_command(int argc, char** argv, const CLI::App& app) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--server" || a == "--token" || a == "--timeout" || a == "--context") {
+      ++i;
+      continue;
+    }
+    if (a.rfind("-", 0) == 0) continue;
+    for (const auto* s : app.get_subcommands({})) {
+      if (s->get_name() == a) return std::nullopt;
+    }
+    return a;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -44,10 +69,14 @@ int main(int argc, char** argv) {
   Context ctx;
   CLI::App app{"sphctl: submit, watch, fetch and validate δ⁺-SPH runs on an sphd server."};
   app.footer(kFooter);
+  app.set_version_flag("--version", std::string("sphctl ") + sph::kVersion);
   app.require_subcommand(1);
   app.fallthrough();  // global options after the subcommand too
   app.add_option("--server", ctx.options.server, "HOST:PORT of sphd (else SPH_SERVER, else local)");
   app.add_option("--token", ctx.options.token, "The server's token (else SPH_TOKEN, else local)");
+  app.add_option(
+      "--context", ctx.options.context,
+      "A named server of ~/.config/sph/servers.json (else SPH_CONTEXT, else its default)");
   app.add_flag("--tls", ctx.options.tls, "TLS also to a loopback address (remote ones always)");
   app.add_option("--tls-fingerprint", ctx.options.tls_fingerprint,
                  "Pin the server's certificate: its SHA-256 (else SPH_TLS_FINGERPRINT, else the "
@@ -69,7 +98,16 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    if (const auto word = unknown_command(argc, argv, app)) {
+      std::vector<std::string> names;
+      for (const auto* s : app.get_subcommands({})) names.push_back(s->get_name());
+      std::cerr << "sphctl: \"" << *word << "\" is not a command" << sph::did_you_mean(*word, names)
+                << "; sphctl --help lists them\n";
+      return kExitUsage;
+    }
     app.exit(e);
     return kExitUsage;
   }

@@ -1,9 +1,12 @@
 #include "sph/client/server_target.hpp"
 
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 
 #include "sph/client/errors.hpp"
+#include "sph/client/named_servers.hpp"
 
 namespace sph::client {
 namespace {
@@ -27,7 +30,8 @@ std::string trim(std::string s) {
 Environment Environment::current() {
   return Environment{getenv_nonempty("SPH_SERVER"),          getenv_nonempty("SPH_TOKEN"),
                      getenv_nonempty("XDG_DATA_HOME"),       getenv_nonempty("HOME"),
-                     getenv_nonempty("SPH_TLS_FINGERPRINT"), getenv_nonempty("SPH_TLS_CA")};
+                     getenv_nonempty("SPH_TLS_FINGERPRINT"), getenv_nonempty("SPH_TLS_CA"),
+                     getenv_nonempty("SPH_CONTEXT"),         getenv_nonempty("XDG_CONFIG_HOME")};
 }
 
 std::filesystem::path default_data_dir(const Environment& env) {
@@ -36,8 +40,12 @@ std::filesystem::path default_data_dir(const Environment& env) {
 }
 
 std::string read_first_line(const std::filesystem::path& file) {
+  errno = 0;
   std::ifstream in(file);
-  if (!in) throw ConnectionError("cannot read " + file.string());
+  if (!in) {
+    throw ConnectionError("cannot read " + file.string() +
+                          (errno != 0 ? std::string(": ") + std::strerror(errno) : ""));
+  }
   std::string line;
   std::getline(in, line);
   line = trim(line);
@@ -90,7 +98,7 @@ TlsOptions ServerTarget::tls_options(const Endpoint& e) const {
 
 ServerTarget resolve_target(const std::optional<std::string>& server,
                             const std::optional<std::string>& token, const Environment& env,
-                            const TlsFlags& tls) {
+                            const std::optional<std::string>& context, const TlsFlags& tls) {
   ServerTarget t;
   const auto dir = default_data_dir(env);
   t.local_dir = dir;
@@ -99,8 +107,22 @@ ServerTarget resolve_target(const std::optional<std::string>& server,
   const auto ca = tls.ca_file ? tls.ca_file : env.sph_tls_ca;
   if (ca && !ca->empty()) t.ca_file = *ca;
   t.tls = tls.force || !t.fingerprint.empty() || !t.ca_file.empty();
-  if (server && !server->empty()) {
+  const bool flag_server = server && !server->empty();
+  // A named server: asked for by name, else the file's default unless SPH_SERVER says otherwise.
+  std::optional<NamedServer> named;
+  const auto name = context && !context->empty() ? context : env.sph_context;
+  if (name || (!flag_server && !env.sph_server)) {
+    const NamedServers all = load_named_servers(named_servers_file(env));
+    if (name) {
+      named = all.at(*name);
+    } else if (all.default_name) {
+      named = all.at(*all.default_name);
+    }
+  }
+  if (flag_server) {
     t.address = parse_endpoint(*server);
+  } else if (named) {
+    t.address = parse_endpoint(named->server);
   } else if (env.sph_server) {
     t.address = parse_endpoint(*env.sph_server);
   } else {
@@ -108,6 +130,10 @@ ServerTarget resolve_target(const std::optional<std::string>& server,
   }
   if (token && !token->empty()) {
     t.token = *token;
+  } else if (named && named->token) {
+    t.token = *named->token;
+  } else if (named && named->token_file) {
+    t.token = read_first_line(*named->token_file);
   } else if (env.sph_token) {
     t.token = *env.sph_token;
   } else {

@@ -2,7 +2,7 @@
 // (protocol/README.md).
 //   sphd --listen HOST:PORT --data DIR [--workers N] [--checkpoint-interval SECONDS]
 //        [--log-level L] [--token-file FILE] [--threads N] [--http HOST:PORT] [--tls]
-//        [--tls-cert F --tls-key F] [--insecure-listen] [...]
+//        [--tls-cert F --tls-key F] [--insecure-listen] [--config FILE] [--version] [...]
 // Exit status: 0 after a clean stop (SIGTERM, SIGINT), 1 on a runtime error, 2 on a bad command
 // line.
 #include <fmt/format.h>
@@ -15,6 +15,7 @@
 #include "sph/server/config.hpp"
 #include "sph/server/data_dir.hpp"
 #include "sph/server/server.hpp"
+#include "sph/version.hpp"
 
 namespace {
 
@@ -33,6 +34,11 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
   std::string http;
   bool http_remote = false;
+  app.set_version_flag("--version", std::string("sphd ") + sph::kVersion);
+  // Every option below may also be given in a file (TOML: `listen = "0.0.0.0:7878"`, one per
+  // line, the option's long name without its dashes); the command line wins over the file.
+  app.set_config("--config", "", "Read options from this file (TOML, key = value)");
+  app.allow_config_extras(CLI::config_extras_mode::error);  // a mistyped key is no silent default
   app.add_option("--listen", listen,
                  "HOST:PORT to listen on; port 0 picks a free one (see DIR/endpoint)")
       ->capture_default_str();
@@ -103,6 +109,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);

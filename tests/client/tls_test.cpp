@@ -81,7 +81,7 @@ TEST(Tls, TheCertificateVerifiesAsACaBundleAndTheLocalFingerprintIsFound) {
   std::filesystem::copy_file(dir.path() / "fp", dir.path() / "sph" / "tls-fingerprint");
   client::TlsFlags flags;
   flags.force = true;
-  auto t = client::resolve_target(sphd.endpoint(), sphd.token(), env, flags);
+  auto t = client::resolve_target(sphd.endpoint(), sphd.token(), env, std::nullopt, flags);
   EXPECT_EQ(t.tls_options(t.endpoint()).fingerprint, client::read_first_line(dir.path() / "fp"));
   client::ClientOptions explicit_target;
   explicit_target.target = t;

@@ -42,6 +42,7 @@ client::ClientOptions Context::client_options() const {
     o.target = client::resolve_target(
         options.server.empty() ? std::nullopt : std::optional<std::string>(options.server),
         options.token.empty() ? std::nullopt : std::optional<std::string>(options.token), env_,
+        options.context.empty() ? std::nullopt : std::optional<std::string>(options.context),
         client::TlsFlags{
             options.tls,
             options.tls_fingerprint.empty() ? std::nullopt

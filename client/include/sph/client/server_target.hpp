@@ -21,6 +21,8 @@ struct Environment {
   std::optional<std::string> home;                 // HOME
   std::optional<std::string> sph_tls_fingerprint;  // SPH_TLS_FINGERPRINT
   std::optional<std::string> sph_tls_ca;           // SPH_TLS_CA
+  std::optional<std::string> sph_context;          // SPH_CONTEXT: a named server
+  std::optional<std::string> xdg_config_home;      // XDG_CONFIG_HOME: where servers.json is
   static Environment current();
   bool operator==(const Environment&) const = default;
 };
@@ -59,13 +61,15 @@ struct TlsFlags {
   std::optional<std::string> ca_file;
 };
 
-// The target from the command line's --server and --token (when given), else the environment,
-// else the local daemon's files. Throws std::invalid_argument for a malformed address and
-// ConnectionError when no token can be found.
-// TLS flags beat SPH_TLS_FINGERPRINT and SPH_TLS_CA; a malformed fingerprint is
+// The target from the command line's --server and --token (when given), else the named server
+// `context` (--context) or SPH_CONTEXT, else SPH_SERVER and SPH_TOKEN, else the named servers'
+// default (named_servers.hpp), else the local daemon's files. Throws std::invalid_argument for a
+// malformed address, an unknown name or a bad servers file, and ConnectionError when no token can
+// be found. TLS flags beat SPH_TLS_FINGERPRINT and SPH_TLS_CA; a malformed fingerprint is
 // std::invalid_argument.
 ServerTarget resolve_target(const std::optional<std::string>& server,
                             const std::optional<std::string>& token, const Environment& env,
+                            const std::optional<std::string>& context = std::nullopt,
                             const TlsFlags& tls = TlsFlags{});
 
 // The first line of a file, without surrounding blanks. Throws ConnectionError.

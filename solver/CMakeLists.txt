@@ -1,6 +1,7 @@
 # libsph: the δ⁺-SPH solver. No networking, no protocol: Case -> Scene -> Simulation.
 add_library(sph_solver
   src/assemble.cpp
+  src/atomic_file.cpp
   src/bodies.cpp
   src/body_geometry.cpp
   src/case.cpp

@@ -1,10 +1,16 @@
 #include "sph/csv_file.hpp"
 
+#include <unistd.h>
+
 #include <fmt/format.h>
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "sph/atomic_file.hpp"
 
 namespace sph {
 
@@ -31,28 +37,40 @@ CsvFile::CsvFile(std::filesystem::path path, const std::vector<std::string>& hea
     }
   }
   if (kept.empty()) kept = fmt::format("{}\n", fmt::join(header, ","));
-  file_ = std::fopen(path_.c_str(), "w");
-  if (file_ == nullptr) throw std::runtime_error("cannot write " + path_.string());
-  std::fputs(kept.c_str(), file_);
-  std::fflush(file_);
+  // Never cut the file in place: a crash now leaves the old rows or the kept ones, whole.
+  write_file_atomically(path_, kept);
+  file_ = std::fopen(path_.c_str(), "a");
+  if (file_ == nullptr) {
+    throw std::runtime_error("cannot write " + path_.string() + ": " + std::strerror(errno));
+  }
 }
 
 CsvFile::~CsvFile() {
   if (file_ != nullptr) std::fclose(file_);
 }
 
+void CsvFile::append(const std::string& line) {
+  // A full disk stops the run rather than lose rows unnoticed.
+  if (std::fputs(line.c_str(), file_) < 0 || std::fflush(file_) != 0) {
+    const int err = errno;
+    std::clearerr(file_);
+    throw std::runtime_error("cannot write " + path_.string() + ": " + std::strerror(err));
+  }
+}
+
+void CsvFile::sync() {
+  if (::fsync(fileno(file_)) != 0) {
+    throw std::runtime_error("cannot fsync " + path_.string() + ": " + std::strerror(errno));
+  }
+}
+
 void CsvFile::write_row(const std::vector<double>& values) {
-  const std::string line = fmt::format("{}\n", fmt::join(values, ","));
-  std::fputs(line.c_str(), file_);
-  std::fflush(file_);
+  append(fmt::format("{}\n", fmt::join(values, ",")));
 }
 
 void CsvFile::write_row(double t, const std::string& label, const std::vector<double>& values) {
-  const std::string line = values.empty()
-                               ? fmt::format("{},{}\n", t, label)
-                               : fmt::format("{},{},{}\n", t, label, fmt::join(values, ","));
-  std::fputs(line.c_str(), file_);
-  std::fflush(file_);
+  append(values.empty() ? fmt::format("{},{}\n", t, label)
+                        : fmt::format("{},{},{}\n", t, label, fmt::join(values, ",")));
 }
 
 }  // namespace sph

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 
+#include "sph/atomic_file.hpp"
 #include "sph/continuity.hpp"
 #include "sph/initial_particles.hpp"
 #include "sph/momentum.hpp"
@@ -380,6 +381,7 @@ void Simulation::record_sample(Observer& observer) {
     for (const auto& [name, v] : s.errors) row.push_back(v);
     for (const auto& [name, v] : extra) row.push_back(v);
     diagnostics_csv_->write_row(row);
+    diagnostics_csv_->sync();
   }
   while (sample_time(next_sample_) <= t_) ++next_sample_;
   observer.on_sample(s);
@@ -459,8 +461,7 @@ RunOutcome Simulation::run(Observer& observer, RunControl& control) {
   }
   const nlohmann::json s = summary();
   if (!options_.out_dir.empty()) {
-    const auto path = options_.out_dir / "summary.json";
-    std::ofstream(path) << s.dump(2) << "\n";
+    write_file_atomically(options_.out_dir / "summary.json", s.dump(2) + "\n");
   }
   observer.on_finished(s);
   return RunOutcome::kFinished;

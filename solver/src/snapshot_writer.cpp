@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "hdf5_io.hpp"
+#include "sph/atomic_file.hpp"
 
 namespace sph {
 
@@ -102,15 +103,7 @@ void SnapshotWriter::write_xdmf() const {
     x += "   </Grid>\n";
   }
   x += "  </Grid>\n </Domain>\n</Xdmf>\n";
-  const auto path = dir_ / "snapshots.xmf";
-  auto tmp = path;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << x;
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  std::filesystem::rename(tmp, path);
+  write_file_atomically(dir_ / "snapshots.xmf", x);
 }
 
 }  // namespace sph

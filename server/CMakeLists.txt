@@ -1,16 +1,19 @@
-# sphd: sessions, the job queue, the SQLite store and the workers (sph_server), and the daemon.
-# Links the protocol and the solver; nothing links it but the daemon and its tests.
+# sphd: sessions, the job queue, the SQLite store and the executor (sph_server), the daemon, and
+# sph-worker, the child process that runs each job. sph_server links the solver only to validate
+# and estimate cases; nothing links it but the daemon and its tests.
 find_package(Boost 1.74 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(OpenSSL REQUIRED)
 
 add_library(sph_server
+  src/admission.cpp
   src/config.cpp
   src/data_dir.cpp
   src/event_hub.cpp
   src/handlers.cpp
   src/job_id.cpp
   src/job_runner.cpp
+  src/local_executor.cpp
   src/scheduler.cpp
   src/server.cpp
   src/session.cpp
@@ -27,3 +30,10 @@ target_link_libraries(sph_server
 
 add_executable(sphd apps/sphd.cpp)
 target_link_libraries(sphd PRIVATE sph_server sph_warnings CLI11::CLI11 spdlog::spdlog fmt::fmt)
+
+add_executable(sph-worker apps/sph_worker.cpp)
+target_include_directories(sph-worker PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sph-worker PRIVATE sph_solver sph_protocol sph_warnings CLI11::CLI11
+                      spdlog::spdlog fmt::fmt)
+# sphd finds sph-worker beside itself.
+add_dependencies(sphd sph-worker)

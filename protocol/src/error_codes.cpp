@@ -32,6 +32,8 @@ std::string_view error_name(ErrorCode code) {
       return "busy";
     case ErrorCode::kUnsupportedProtocol:
       return "unsupported_protocol";
+    case ErrorCode::kOverLimit:
+      return "over_limit";
   }
   return "unknown";
 }

@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
       "Exit status: 0 after SIGTERM/SIGINT, 1 runtime error, 2 bad command line."};
   sph::server::ServerConfig config;
   std::string listen = fmt::format("127.0.0.1:{}", sph::server::kDefaultPort);
-  std::string data_dir, token_file;
+  std::string data_dir, token_file, worker;
   std::string log_level = "info";
   app.add_option("--listen", listen,
                  "HOST:PORT to listen on; port 0 picks a free one (see DIR/endpoint)")
@@ -69,6 +69,24 @@ int main(int argc, char** argv) {
   app.add_option("--max-depth", config.max_depth, "Deepest JSON nesting of a request")
       ->check(CLI::Range(std::size_t{8}, std::size_t{10000}))
       ->capture_default_str();
+  app.add_option("--max-attempts", config.max_attempts,
+                 "Attempts of a job whose worker process crashes, before it is failed")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-job-memory", config.max_job_memory,
+                 "Bytes of memory (address space) per job; 0: half the machine's memory")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--max-particles", config.max_particles,
+                 "Particles per job; 0: as many as --max-job-memory holds")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--max-job-seconds", config.max_job_seconds,
+                 "Wall time of one run of a job, after which it fails; 0: no limit")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--worker", worker, "The sph-worker program (default: beside sphd)")
+      ->check(CLI::ExistingFile);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -87,6 +105,7 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   if (!token_file.empty()) config.token_file = token_file;
+  if (!worker.empty()) config.worker = worker;
   config.handle_signals = true;
   std::signal(SIGPIPE, SIG_IGN);
 

@@ -75,10 +75,14 @@ json submit(Service& s, const json& params) {
   const auto p = protocol::SubmitParams::from_json(params);
   if (s.stopping.load()) throw RpcError(ErrorCode::kBusy, "the server is stopping");
   std::string name;
+  check_case_size(p.case_json, s.limits);
   try {
     const sph::Case c = sph::Case::from_json(p.case_json);
     sph::make_scene(c);
     name = c.name;
+    check_estimate(estimate_job(c), s.limits, s.jobs_dir);
+  } catch (const RpcError&) {
+    throw;
   } catch (const sph::CaseError& e) {
     throw RpcError(ErrorCode::kInvalidCase, e.what(), {{"path", e.path()}});
   } catch (const std::exception& e) {
@@ -256,7 +260,9 @@ json dispatch(Service& s, SessionState& session, const protocol::Request& r, Han
 
 }  // namespace
 
-Handled handle_request(Service& service, SessionState& session, const protocol::Request& request) {
+namespace {
+
+Handled handle_now(Service& service, SessionState& session, const protocol::Request& request) {
   Handled out;
   const json id = request.id.value_or(json());
   try {
@@ -275,6 +281,22 @@ Handled handle_request(Service& service, SessionState& session, const protocol::
     }
   }
   return out;
+}
+
+}  // namespace
+
+Handled handle_request(Service& service, SessionState& session, const protocol::Request& request) {
+  // A case may take a while to validate (a polygon of many vertices): not on the network thread.
+  if (request.method == protocol::method::kJobSubmit && session.authenticated && service.offload) {
+    Handled out;
+    out.deferred = [&service, request] {
+      SessionState authenticated;
+      authenticated.authenticated = true;
+      return handle_now(service, authenticated, request).reply;
+    };
+    return out;
+  }
+  return handle_now(service, session, request);
 }
 
 }  // namespace sph::server

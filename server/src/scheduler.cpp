@@ -10,9 +10,13 @@ namespace sph::server {
 
 using protocol::JobState;
 
-Scheduler::Scheduler(Store& store, EventHub& hub, SchedulerOptions options,
+Scheduler::Scheduler(Store& store, EventHub& hub, Executor& executor, SchedulerOptions options,
                      std::shared_ptr<spdlog::logger> log)
-    : store_(store), hub_(hub), options_(std::move(options)), log_(std::move(log)) {}
+    : store_(store),
+      hub_(hub),
+      executor_(executor),
+      options_(std::move(options)),
+      log_(std::move(log)) {}
 
 Scheduler::~Scheduler() {
   stop();
@@ -81,12 +85,8 @@ void Scheduler::work() {
     sph::RunControl control;
     active_[claim->job.id] = &control;
     lock.unlock();
-    const JobEnvironment env{store_,
-                             hub_,
-                             *log_,
-                             options_.jobs_dir,
-                             options_.threads_per_job,
-                             options_.checkpoint_interval_s};
+    const JobEnvironment env{
+        store_, hub_, *log_, executor_, options_.jobs_dir, options_.max_attempts};
     try {
       run_job(env, claim->job, control, claim->resume);
     } catch (const std::exception& e) {

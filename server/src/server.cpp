@@ -18,6 +18,7 @@
 #include "sph/server/data_dir.hpp"
 #include "sph/server/event_hub.hpp"
 #include "sph/server/handlers.hpp"
+#include "sph/server/local_executor.hpp"
 #include "sph/server/scheduler.hpp"
 #include "sph/server/store.hpp"
 
@@ -37,6 +38,7 @@ struct Server::Impl {
   std::string token;
   std::optional<Store> store;
   EventHub hub;
+  std::optional<LocalExecutor> executor;
   std::optional<Scheduler> scheduler;
   std::optional<Service> service;
   std::atomic<bool> stopping{false};
@@ -49,6 +51,8 @@ struct Server::Impl {
   std::map<std::uint64_t, std::weak_ptr<Session>> sessions;  // io thread only
   std::uint64_t next_session = 1;
   std::thread stopper;
+  // job.submit's validation; joined before the service and the store go.
+  std::optional<asio::thread_pool> validators;
   std::uint16_t port = 0;
   bool started = false;
 };
@@ -58,6 +62,7 @@ Server::Server(ServerConfig config, std::shared_ptr<spdlog::logger> log)
 
 Server::~Server() {
   if (impl_->stopper.joinable()) impl_->stopper.join();
+  if (impl_->validators) impl_->validators->join();
   if (impl_->scheduler) impl_->scheduler->stop();
 }
 
@@ -74,11 +79,28 @@ void Server::start() {
   so.workers = std::max(1, c.workers);
   so.threads_per_job = std::max(1, total / so.workers);
   so.checkpoint_interval_s = c.checkpoint_interval_s;
+  so.max_attempts = std::max(1, c.max_attempts);
   so.jobs_dir = m.dir->jobs();
-  m.scheduler.emplace(*m.store, m.hub, so, m.log);
-  m.service.emplace(Service{m.config, *m.store, m.hub, *m.scheduler, m.token, m.dir->jobs(),
-                            std::chrono::steady_clock::now(), [&m] { return m.connections.load(); },
-                            m.stopping, *m.log});
+  JobLimits limits;
+  limits.max_memory_bytes = c.max_job_memory;
+  limits.max_particles = static_cast<double>(c.max_particles);
+  limits = resolve_limits(limits);
+  LocalExecutorOptions eo;
+  eo.worker = c.worker.empty() ? default_worker_path() : c.worker;
+  eo.threads = so.threads_per_job;
+  eo.checkpoint_interval_s = c.checkpoint_interval_s;
+  eo.memory_limit_bytes = limits.max_memory_bytes;
+  eo.time_limit_s = c.max_job_seconds;
+  if (!std::filesystem::exists(eo.worker)) {
+    throw std::runtime_error("no worker program " + eo.worker.string() + " (sph-worker)");
+  }
+  m.executor.emplace(eo, *m.log);
+  m.scheduler.emplace(*m.store, m.hub, *m.executor, so, m.log);
+  m.validators.emplace(2);
+  m.service.emplace(Service{
+      m.config, *m.store, m.hub, *m.scheduler, m.token, m.dir->jobs(),
+      std::chrono::steady_clock::now(), [&m] { return m.connections.load(); }, m.stopping, *m.log,
+      limits, [&m](std::function<void()> f) { asio::post(*m.validators, std::move(f)); }});
 
   const tcp::endpoint endpoint(asio::ip::make_address(c.host), c.port);
   m.acceptor.open(endpoint.protocol());
@@ -102,6 +124,9 @@ void Server::start() {
   m.log->info(
       "sphd listening on {}:{}, data in {}, {} worker(s) x {} thread(s), checkpoints every {} s",
       c.host, m.port, c.data_dir.string(), so.workers, so.threads_per_job, c.checkpoint_interval_s);
+  m.log->info("jobs run in {}, at most {:.3g} particles and {} MiB each, {} attempt(s)",
+              eo.worker.string(), limits.max_particles, limits.max_memory_bytes >> 20,
+              so.max_attempts);
 }
 
 asio::awaitable<void> Server::Impl::accept_loop() {

@@ -239,6 +239,16 @@ void Session::handle_line(const std::string& line) {
     return;
   }
   Handled h = handle_request(service_, state_, request);
+  if (h.deferred) {
+    // Its reply comes back to this session's thread when the work is done.
+    service_.offload([self = shared_from_this(), work = std::move(h.deferred)]() mutable {
+      auto reply = work();
+      auto executor = self->socket_.get_executor();
+      asio::post(executor, [self = std::move(self), reply = std::move(reply)] {
+        if (reply) self->send(protocol::encode(*reply));
+      });
+    });
+  }
   if (h.reply) send(protocol::encode(*h.reply));
   const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   service_.log.debug("conn {}: {} -> {} ({:.2f} ms)", id_, request.method,

@@ -2,6 +2,9 @@ add_library(sph_service_test_support STATIC rpc_client.cpp service_fixtures.cpp)
 target_link_libraries(sph_service_test_support
   PUBLIC sph_server sph_protocol GTest::gtest spdlog::spdlog
   PRIVATE sph_warnings)
+# The in-process servers of the tests run their jobs in the real sph-worker.
+target_compile_definitions(sph_service_test_support PRIVATE SPH_WORKER_PATH="$<TARGET_FILE:sph-worker>")
+add_dependencies(sph_service_test_support sph-worker)
 
 sph_add_test(store_tests LABELS service
   SOURCES store_test.cpp
@@ -20,3 +23,8 @@ sph_add_test(sphd_tests LABELS service
   TIMEOUT 300)
 target_compile_definitions(sphd_tests PRIVATE SPHD_PATH="$<TARGET_FILE:sphd>")
 add_dependencies(sphd_tests sphd)
+
+sph_add_test(isolation_tests LABELS service
+  SOURCES isolation_test.cpp
+  LIBS sph_service_test_support
+  TIMEOUT 300)

@@ -45,6 +45,7 @@ sph::server::ServerConfig test_config(const std::filesystem::path& data_dir) {
   c.workers = 1;
   c.threads = 1;
   c.checkpoint_interval_s = 0.5;
+  c.worker = SPH_WORKER_PATH;
   return c;
 }
 

@@ -24,6 +24,7 @@ enum class ErrorCode : int {
   kInvalidState = 1007,         // not possible in the job's state (delete a running job)
   kBusy = 1008,                 // the connection cap is reached, or the server is stopping
   kUnsupportedProtocol = 1009,  // hello asked for a protocol version the server lacks
+  kOverLimit = 1010,            // a case over an admission limit; data.path is its JSON Pointer
 };
 
 // A stable lower-case name ("invalid_case"), for logs and for data.name.

@@ -32,6 +32,13 @@ struct ServerConfig {
   // A connection whose unsent replies pass this is closed (it sends without reading).
   std::size_t max_outgoing_bytes = std::size_t{64} << 20;
   bool handle_signals = false;  // SIGTERM and SIGINT stop the server (sphd sets it)
+  // Jobs run in child processes (local_executor.hpp); empty: sph-worker beside the executable.
+  std::filesystem::path worker;
+  int max_attempts = 3;  // attempts of a job whose worker crashes, before it is failed
+  // Admission limits (admission.hpp), enforced again at run time: 0 takes the default.
+  std::uint64_t max_job_memory = 0;  // bytes of address space per job; default half the RAM
+  std::int64_t max_particles = 0;    // default: what max_job_memory holds
+  double max_job_seconds = 0.0;      // wall time of one attempt; 0: no limit
   bool operator==(const ServerConfig&) const = default;
 };
 

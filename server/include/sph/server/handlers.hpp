@@ -13,6 +13,7 @@
 #include <string>
 
 #include "sph/protocol/jsonrpc.hpp"
+#include "sph/server/admission.hpp"
 #include "sph/server/config.hpp"
 #include "sph/server/event_hub.hpp"
 #include "sph/server/scheduler.hpp"
@@ -34,6 +35,9 @@ struct Service {
   std::function<std::size_t()> connections;
   const std::atomic<bool>& stopping;
   spdlog::logger& log;
+  JobLimits limits;  // resolved (no zeros)
+  // Runs work off the network thread (job.submit's validation); empty: run it in place.
+  std::function<void(std::function<void()>)> offload;
 };
 
 // Per connection, kept by its session.
@@ -52,6 +56,9 @@ struct Handled {
   std::optional<Subscribe> subscribe;
   std::optional<std::int64_t> unsubscribe;
   bool close = false;  // after the reply is sent
+  // Work to run off the network thread (Service::offload) instead of `reply`: it returns the
+  // reply, which the session sends when it is done.
+  std::function<std::optional<protocol::Response>()> deferred;
 };
 
 Handled handle_request(Service& service, SessionState& session, const protocol::Request& request);

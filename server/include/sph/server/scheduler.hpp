@@ -1,7 +1,7 @@
-// The workers: N threads that run jobs in priority, then submission, order. Jobs found running
-// at start (the daemon died under them) are resumed first, from their checkpoints. stop()
-// suspends the running jobs (each writes a checkpoint and stays running in the store) and joins
-// the workers.
+// The workers: N threads that hand jobs to the executor in priority, then submission, order.
+// Jobs found running at start (the daemon died under them) are resumed first, from their
+// checkpoints. stop() suspends the running jobs (each writes a checkpoint and stays running in
+// the store) and joins the workers.
 #pragma once
 
 #include <spdlog/logger.h>
@@ -18,6 +18,7 @@
 #include "sph/observer.hpp"
 #include "sph/protocol/job_messages.hpp"
 #include "sph/server/event_hub.hpp"
+#include "sph/server/executor.hpp"
 #include "sph/server/store.hpp"
 
 namespace sph::server {
@@ -26,12 +27,13 @@ struct SchedulerOptions {
   int workers = 1;
   int threads_per_job = 1;
   double checkpoint_interval_s = 60.0;
+  int max_attempts = 3;
   std::filesystem::path jobs_dir;
 };
 
 class Scheduler {
  public:
-  Scheduler(Store& store, EventHub& hub, SchedulerOptions options,
+  Scheduler(Store& store, EventHub& hub, Executor& executor, SchedulerOptions options,
             std::shared_ptr<spdlog::logger> log);
   Scheduler(const Scheduler&) = delete;
   Scheduler& operator=(const Scheduler&) = delete;
@@ -41,8 +43,9 @@ class Scheduler {
   void start();
   // A job was queued.
   void wake();
-  // Cancels a queued job at once, a running one at its next time step (it reports running with
-  // cancel_requested until then). A job in a final state is left as it is. nullopt: no such job.
+  // Cancels a queued job at once, a running one as soon as its executor stops it (it reports
+  // running with cancel_requested until then). A job in a final state is left as it is. nullopt: no
+  // such job.
   std::optional<protocol::JobStateResult> cancel(std::int64_t id);
   // No job is claimed from now on; running jobs are told to suspend. Returns at once.
   void request_stop();
@@ -63,6 +66,7 @@ class Scheduler {
 
   Store& store_;
   EventHub& hub_;
+  Executor& executor_;
   SchedulerOptions options_;
   std::shared_ptr<spdlog::logger> log_;
 

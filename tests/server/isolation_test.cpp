@@ -87,15 +87,15 @@ TEST(Isolation, WorkersKilledAtRandomMomentsResumeWithEverySampleOnce) {
   config.checkpoint_interval_s = 0.1;
   LiveServer server(config);
   auto c = server.client();
-  const json case_json = taylor_green(0.05, 6.0);
+  const json case_json = taylor_green(0.05, 10.0);
   const std::string reference = submit(*c, case_json);
   const std::string victim = submit(*c, case_json);
 
   std::mt19937 rng(15);
-  std::uniform_real_distribution<double> pause(0.05, 0.4);
+  std::uniform_real_distribution<double> pause(0.02, 0.3);
   int kills = 0;
   while (kills < 20) {
-    const auto pid = wait_for_worker(victim, Seconds(30));
+    const auto pid = wait_for_worker(victim, Seconds(10));
     if (!pid) break;
     std::this_thread::sleep_for(Seconds(pause(rng)));
     if (::kill(*pid, SIGKILL) == 0) ++kills;
@@ -217,8 +217,9 @@ TEST(Isolation, AFullDiskFailsTheJobAndTheServiceRecovers) {
   {
     LiveServer server(test_config(data));
     auto c = server.client();
-    json filling = endless_case();
-    filling["output"]["snapshot_every"] = 0.01;
+    // About 100 snapshots, well within the disk when the job is admitted.
+    json filling = taylor_green(0.05, 5.0);
+    filling["output"]["snapshot_every"] = 0.05;
     const std::string id = submit(*c, filling);
     ASSERT_TRUE(wait_for_worker(id, Seconds(30)));
     wait_for_job(*c, id, [](const json& j) { return j["latest_seq"].get<int>() > 5; });

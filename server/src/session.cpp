@@ -18,6 +18,8 @@ constexpr std::int64_t kPageEvents = 256;
 // Reading pauses while replies this large wait to be sent (a peer that sends without reading).
 constexpr std::size_t kReadPauseBytes = std::size_t{4} << 20;
 constexpr std::size_t kWriteBatch = 64;
+// Lines this long are decoded and handled off the network thread.
+constexpr std::size_t kOffloadLineBytes = std::size_t{64} << 10;
 constexpr auto kLingerTime = std::chrono::seconds(2);
 
 std::string error_line(ErrorCode code, const std::string& message, nlohmann::json data = nullptr) {
@@ -229,17 +231,26 @@ void Session::after_write() {
 }
 
 void Session::handle_line(const std::string& line) {
-  const auto start = Clock::now();
-  protocol::Request request;
-  try {
-    request = protocol::decode_request(line, service_.config.max_depth);
-  } catch (const protocol::DecodeError& e) {
-    service_.log.debug("conn {}: undecodable line ({} bytes): {}", id_, line.size(), e.what());
-    send(protocol::encode(Response::failure(e.id(), e.error())));
+  // A long line of an authenticated client (a case with a large polygon) is decoded and
+  // handled off the network thread, with a copy of the session's state; its reply may come
+  // after those of later requests (replies are matched by id).
+  if (line.size() >= kOffloadLineBytes && state_.authenticated && service_.offload) {
+    service_.offload([self = shared_from_this(), line, state = state_]() mutable {
+      const auto start = Clock::now();
+      Handled h = decode_and_handle(self->service_, state, line);
+      if (h.deferred) h.reply = h.deferred();
+      auto executor = self->socket_.get_executor();
+      asio::post(executor, [self = std::move(self), h = std::move(h), start]() mutable {
+        self->apply(std::move(h), "(long line)", start);
+      });
+    });
     return;
   }
-  Handled h = handle_request(service_, state_, request);
+  const auto start = Clock::now();
+  std::string method;
+  Handled h = decode_and_handle(service_, state_, line, &method);
   if (h.deferred) {
+    method += " (deferred)";
     // Its reply comes back to this session's thread when the work is done.
     service_.offload([self = shared_from_this(), work = std::move(h.deferred)]() mutable {
       auto reply = work();
@@ -249,10 +260,29 @@ void Session::handle_line(const std::string& line) {
       });
     });
   }
+  apply(std::move(h), method, start);
+}
+
+Handled Session::decode_and_handle(Service& service, SessionState& state, const std::string& line,
+                                   std::string* method) {
+  protocol::Request request;
+  try {
+    request = protocol::decode_request(line, service.config.max_depth);
+  } catch (const protocol::DecodeError& e) {
+    service.log.debug("undecodable line ({} bytes): {}", line.size(), e.what());
+    Handled h;
+    h.reply = Response::failure(e.id(), e.error());
+    return h;
+  }
+  if (method != nullptr) *method = request.method;
+  return handle_request(service, state, request);
+}
+
+void Session::apply(Handled h, const std::string& method, Clock::time_point start) {
   if (h.reply) send(protocol::encode(*h.reply));
   const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-  service_.log.debug("conn {}: {} -> {} ({:.2f} ms)", id_, request.method,
-                     !h.reply         ? std::string("(notification)")
+  service_.log.debug("conn {}: {} -> {} ({:.2f} ms)", id_, method,
+                     !h.reply         ? std::string("(no reply)")
                      : h.reply->error ? fmt::format("error {}", h.reply->error->code)
                                       : std::string("ok"),
                      ms);

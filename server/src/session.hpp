@@ -51,6 +51,12 @@ class Session : public std::enable_shared_from_this<Session> {
   asio::awaitable<void> close_gracefully(bool drain_input);
 
   void handle_line(const std::string& line);
+  // Decodes and handles one line (on any thread: it touches only `state`); an undecodable line
+  // gets its error reply. `method` receives the method's name when there is one.
+  static Handled decode_and_handle(Service& service, SessionState& state, const std::string& line,
+                                   std::string* method = nullptr);
+  // Sends the reply and does what the handler asked of the session (on the io thread).
+  void apply(Handled h, const std::string& method, Clock::time_point start);
   void send(std::string line);
   void after_write();
   void subscribe(std::int64_t job_id, std::int64_t after_seq);

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <random>
@@ -186,6 +187,61 @@ TEST(Isolation, OversizedCasesAreRefusedNamingTheLimitAndThePath) {
   EXPECT_EQ(s.error->code, 1010);
   EXPECT_EQ(s.error->data["path"], "/output/every");
   EXPECT_TRUE(c->result("job.list")["jobs"].empty());
+}
+
+TEST(Isolation, AJobPastItsWallTimeLimitFails) {
+  TempDir dir;
+  auto config = test_config(dir.path());
+  config.max_job_seconds = 1.0;
+  LiveServer server(config);
+  auto c = server.client();
+  const std::string id = submit(*c, endless_case());
+  const json job = wait_for_job(*c, id, is_final, Seconds(30));
+  EXPECT_EQ(job["state"], "failed");
+  EXPECT_EQ(job.value("error", "").rfind("time limit", 0), 0u) << job.dump();
+  EXPECT_FALSE(worker_of(id));
+}
+
+TEST(Isolation, ALongValidationDoesNotDelayOtherClients) {
+  TempDir dir;
+  LiveServer server(test_config(dir.path()));
+  // A polygon of 36 000 vertices: its self-intersection check takes a while.
+  json polygon_case = small_case();
+  json points = json::array();
+  constexpr int kVertices = 36000;
+  for (int i = 0; i < kVertices; ++i) {
+    const double a = 2.0 * M_PI * i / kVertices;
+    // Six decimals keep the request under the 1 MiB line limit.
+    const auto round6 = [](double x) { return std::round(x * 1e6) / 1e6; };
+    points.push_back({round6(0.5 + 0.1 * std::cos(a)), round6(0.5 + 0.1 * std::sin(a))});
+  }
+  polygon_case["bodies"] = {{{"name", "disc"}, {"shape", "polygon"}, {"points", points}}};
+  auto a = server.client();
+  auto b = server.client();
+  const auto sent = std::chrono::steady_clock::now();
+  a->send_raw(json({{"jsonrpc", "2.0"},
+                    {"id", 1},
+                    {"method", "job.submit"},
+                    {"params", {{"case", polygon_case}}}})
+                  .dump() +
+              "\n");
+  double worst = 0;
+  for (int i = 0; i < 10; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    b->result("server.status");
+    worst = std::max(worst,
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  const auto reply = a->read(Seconds(60));
+  const double validation =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+  ASSERT_TRUE(reply);
+  const auto* response = std::get_if<protocol::Response>(&*reply);
+  ASSERT_TRUE(response);
+  if (response->error) EXPECT_NE(response->error->code, 1006) << response->error->message;
+  EXPECT_LT(worst, 0.05) << "server.status waited for another client's validation";
+  // The check means something only when the validation is slower than the bound.
+  EXPECT_GT(validation, 0.05);
 }
 
 // A tmpfs of its own, unmounted with the object.

@@ -61,6 +61,16 @@ std::optional<pid_t> wait_for_worker(const std::string& job_id, Seconds timeout)
   return std::nullopt;
 }
 
+// A worker of `job_id` other than `last` (the one just killed may not be reaped yet).
+std::optional<pid_t> next_worker(const std::string& job_id, pid_t last, Seconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (auto pid = worker_of(job_id); pid && *pid != last) return pid;
+    std::this_thread::sleep_for(5ms);  // polling interval
+  }
+  return std::nullopt;
+}
+
 bool is_final(const json& job) {
   return job["state"] == "succeeded" || job["state"] == "failed" || job["state"] == "cancelled";
 }
@@ -95,11 +105,13 @@ TEST(Isolation, WorkersKilledAtRandomMomentsResumeWithEverySampleOnce) {
   std::mt19937 rng(15);
   std::uniform_real_distribution<double> pause(0.02, 0.3);
   int kills = 0;
+  pid_t last = -1;
   while (kills < 20) {
-    const auto pid = wait_for_worker(victim, Seconds(10));
+    const auto pid = next_worker(victim, last, Seconds(10));
     if (!pid) break;
     std::this_thread::sleep_for(Seconds(pause(rng)));
     if (::kill(*pid, SIGKILL) == 0) ++kills;
+    last = *pid;
   }
   ASSERT_EQ(kills, 20) << "the job ended (or its worker never came) before 20 kills";
 
@@ -123,6 +135,29 @@ TEST(Isolation, WorkersKilledAtRandomMomentsResumeWithEverySampleOnce) {
   std::size_t rows = 0;
   for (std::string line; std::getline(csv, line);) ++rows;
   EXPECT_EQ(rows, t.size() + 1);
+}
+
+TEST(Isolation, AJobWhoseWorkerKeepsDyingFailsAfterItsAttemptsWithTheReason) {
+  TempDir dir;
+  auto config = test_config(dir.path());
+  config.max_attempts = 2;
+  LiveServer server(config);
+  auto c = server.client();
+  const std::string id = submit(*c, endless_case());
+  pid_t last = -1;
+  for (int k = 0; k < 2; ++k) {
+    const auto pid = next_worker(id, last, Seconds(30));
+    ASSERT_TRUE(pid) << "no new worker after kill " << k;
+    std::this_thread::sleep_for(300ms);
+    ASSERT_EQ(::kill(*pid, SIGKILL), 0);
+    last = *pid;
+  }
+  const json job = wait_for_job(*c, id, is_final, Seconds(30));
+  EXPECT_EQ(job["state"], "failed");
+  EXPECT_NE(job.value("error", "").find("2 attempt(s) crashed"), std::string::npos) << job.dump();
+  EXPECT_NE(job.value("error", "").find("signal 9"), std::string::npos) << job.dump();
+  EXPECT_EQ(c->result("server.status")["server"], "sphd");
+  expect_contiguous(all_events(server, id));
 }
 
 TEST(Isolation, MemoryHogIsStoppedAtItsLimitWhileAnotherJobFinishes) {
@@ -238,7 +273,9 @@ TEST(Isolation, ALongValidationDoesNotDelayOtherClients) {
   ASSERT_TRUE(reply);
   const auto* response = std::get_if<protocol::Response>(&*reply);
   ASSERT_TRUE(response);
-  if (response->error) EXPECT_NE(response->error->code, 1006) << response->error->message;
+  if (response->error) {
+    EXPECT_NE(response->error->code, 1006) << response->error->message;
+  }
   EXPECT_LT(worst, 0.05) << "server.status waited for another client's validation";
   // The check means something only when the validation is slower than the bound.
   EXPECT_GT(validation, 0.05);

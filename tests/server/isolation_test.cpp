@@ -125,11 +125,9 @@ TEST(Isolation, WorkersKilledAtRandomMomentsResumeWithEverySampleOnce) {
   expect_contiguous(events);
   const auto t = sample_times(events);
   const auto t_ref = sample_times(all_events(server, reference));
-  // Every sample of the uninterrupted run, once, at the same time (within a time step, should
-  // a restart not reproduce the step sizes bit for bit).
-  ASSERT_EQ(t.size(), t_ref.size());
-  const double dt = done["progress"]["dt"].get<double>();
-  for (std::size_t i = 0; i < t.size(); ++i) EXPECT_NEAR(t[i], t_ref[i], dt) << "sample " << i;
+  // Every sample of the uninterrupted run, once, at the same time: a restart from a
+  // checkpoint continues bit for bit (solver test Run.RestartFromACheckpoint...).
+  EXPECT_EQ(t, t_ref);
   // The solver's own table agrees: one row per sample.
   std::ifstream csv(dir.path() / "jobs" / victim / "diagnostics.csv");
   std::size_t rows = 0;

@@ -342,5 +342,34 @@ TEST(Isolation, AFullDiskFailsTheJobAndTheServiceRecovers) {
   EXPECT_EQ(jobs[0]["state"], "succeeded");
 }
 
+// Only the job folders on the small disk: the worker's own writes fail (the store still works).
+TEST(Isolation, AFullJobsFolderFailsTheJobWithTheWriteError) {
+  if (::geteuid() != 0) GTEST_SKIP() << "mounting a small tmpfs needs root";
+  TempDir dir;
+  SmallDisk disk(dir.path() / "jobs");
+  if (!disk.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here: " << std::strerror(errno);
+  LiveServer server(test_config(dir.path()));
+  auto c = server.client();
+  json filling = taylor_green(0.05, 5.0);
+  filling["output"]["snapshot_every"] = 0.05;
+  const std::string id = submit(*c, filling);
+  ASSERT_TRUE(wait_for_worker(id, Seconds(30)));
+  {
+    std::ofstream out(dir.path() / "jobs" / "filler", std::ios::binary);
+    const std::string block(1 << 16, 'x');
+    while (out.write(block.data(), block.size())) {
+    }
+  }
+  const json job = wait_for_job(*c, id, is_final, Seconds(30));
+  EXPECT_EQ(job["state"], "failed");
+  EXPECT_NE(job.value("error", "").find("No space left on device"), std::string::npos)
+      << job.dump();
+  for (const auto& f : std::filesystem::directory_iterator(dir.path() / "jobs" / id)) {
+    EXPECT_NE(f.path().extension(), ".tmp") << f.path();
+  }
+  EXPECT_TRUE(c->result("job.delete", {{"job_id", id}})["deleted"].get<bool>());
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "jobs" / id));
+}
+
 }  // namespace
 }  // namespace sph::test

@@ -19,7 +19,10 @@ int exit_code_of(const std::exception& e) {
   if (const auto* c = dynamic_cast<const CliError*>(&e)) return c->exit_code();
   if (dynamic_cast<const client::SuiteError*>(&e)) return kExitUsage;
   if (const auto* r = dynamic_cast<const client::RemoteError*>(&e)) {
-    if (r->is(ErrorCode::kInvalidCase) || r->is(ErrorCode::kInvalidParams)) return kExitUsage;
+    if (r->is(ErrorCode::kInvalidCase) || r->is(ErrorCode::kOverLimit) ||
+        r->is(ErrorCode::kInvalidParams)) {
+      return kExitUsage;
+    }
     if (r->is(ErrorCode::kUnauthorized) || r->is(ErrorCode::kUnsupportedProtocol)) {
       return kExitUnreachable;
     }

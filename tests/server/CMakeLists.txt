@@ -28,3 +28,8 @@ sph_add_test(isolation_tests LABELS service
   SOURCES isolation_test.cpp
   LIBS sph_service_test_support
   TIMEOUT 300)
+
+sph_add_test(admission_tests LABELS unit
+  SOURCES admission_test.cpp
+  LIBS sph_server
+  TIMEOUT 120)

@@ -14,6 +14,7 @@
 #include <cstring>
 #include <deque>
 #include <stdexcept>
+#include <thread>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -249,25 +250,9 @@ Attempt LocalExecutor::run(const JobRecord& job, const std::filesystem::path& di
     if (tail.size() > kStderrLines) tail.pop_front();
   };
 
-  LineReader out_lines, err_lines;
-  bool out_open = true, err_open = true;
-  while (out_open || err_open) {
-    pollfd fds[2];
-    nfds_t n = 0;
-    if (out_open) fds[n++] = {out.read.get(), POLLIN, 0};
-    if (err_open) fds[n++] = {err.read.get(), POLLIN, 0};
-    const int ready = ::poll(fds, n, 100);
-    if (ready > 0) {
-      for (nfds_t i = 0; i < n; ++i) {
-        if ((fds[i].revents & (POLLIN | POLLHUP | POLLERR)) == 0) continue;
-        if (fds[i].fd == out.read.get()) {
-          out_open = out_lines.read(fds[i].fd, on_stdout);
-        } else {
-          err_open = err_lines.read(fds[i].fd, on_stderr);
-        }
-      }
-    }
-    if (killed) continue;
+  // Stops the child when asked to, or when it passes a limit; called every 100 ms.
+  const auto enforce = [&] {
+    if (killed) return;
     const double elapsed = std::chrono::duration<double>(Clock::now() - started).count();
     if (store_error) {
       send(SIGKILL);
@@ -288,9 +273,35 @@ Attempt LocalExecutor::run(const JobRecord& job, const std::filesystem::path& di
       send(SIGKILL);
       killed = true;
     }
+  };
+
+  LineReader out_lines, err_lines;
+  bool out_open = true, err_open = true;
+  while (out_open || err_open) {
+    pollfd fds[2];
+    nfds_t n = 0;
+    if (out_open) fds[n++] = {out.read.get(), POLLIN, 0};
+    if (err_open) fds[n++] = {err.read.get(), POLLIN, 0};
+    const int ready = ::poll(fds, n, 100);
+    if (ready > 0) {
+      for (nfds_t i = 0; i < n; ++i) {
+        if ((fds[i].revents & (POLLIN | POLLHUP | POLLERR)) == 0) continue;
+        if (fds[i].fd == out.read.get()) {
+          out_open = out_lines.read(fds[i].fd, on_stdout);
+        } else {
+          err_open = err_lines.read(fds[i].fd, on_stderr);
+        }
+      }
+    }
+    enforce();
   }
+  // Its pipes are closed; it may still run (a worker that closed them itself): keep enforcing.
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  for (;;) {
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid || (r < 0 && errno != EINTR)) break;
+    enforce();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   std::string last_lines;
   for (const auto& l : tail) last_lines += "\n" + l;

@@ -11,7 +11,12 @@ namespace sph::hdf5 {
 namespace {
 
 [[noreturn]] void fail(const std::string& what) {
-  throw std::runtime_error("HDF5: cannot " + what);
+  // HDF5 does not say why a file operation failed; the OS errors a user can act on do.
+  const int err = errno;
+  const bool io = err == ENOSPC || err == EDQUOT || err == EIO || err == EROFS || err == EACCES ||
+                  err == EMFILE;
+  throw std::runtime_error("HDF5: cannot " + what +
+                           (io ? std::string(": ") + std::strerror(err) : ""));
 }
 
 // Errors are reported through exceptions, not printed by the library.

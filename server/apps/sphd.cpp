@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
       "Exit status: 0 after SIGTERM/SIGINT, 1 runtime error, 2 bad command line."};
   sph::server::ServerConfig config;
   std::string listen = fmt::format("127.0.0.1:{}", sph::server::kDefaultPort);
-  std::string data_dir, token_file;
+  std::string data_dir, token_file, worker;
   std::string log_level = "info";
   std::string http;
   bool http_remote = false;
@@ -106,6 +106,24 @@ int main(int argc, char** argv) {
   app.add_flag("--http-allow-remote", http_remote,
                "Let --http listen on an address other than loopback (the token and the pages "
                "then cross the network unencrypted: only on a trusted network)");
+  app.add_option("--max-attempts", config.max_attempts,
+                 "Attempts of a job whose worker process crashes, before it is failed")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-job-memory", config.max_job_memory,
+                 "Bytes of memory (address space) per job; 0: half the machine's memory")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--max-particles", config.max_particles,
+                 "Particles per job; 0: as many as --max-job-memory holds")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--max-job-seconds", config.max_job_seconds,
+                 "Wall time of one run of a job, after which it fails; 0: no limit")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--worker", worker, "The sph-worker program (default: beside sphd)")
+      ->check(CLI::ExistingFile);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -148,6 +166,7 @@ int main(int argc, char** argv) {
   }
   config.tls_cert = tls_cert;
   config.tls_key = tls_key;
+  if (!worker.empty()) config.worker = worker;
   config.handle_signals = true;
   std::signal(SIGPIPE, SIG_IGN);
 

@@ -107,10 +107,12 @@ json submit(Service& s, const json& params) {
   const auto p = protocol::SubmitParams::from_json(params);
   if (s.stopping.load()) throw RpcError(ErrorCode::kBusy, "the server is stopping");
   std::string name;
+  check_case_size(p.case_json, s.limits);
   try {
     const sph::Case c = sph::Case::from_json(p.case_json);
     sph::make_scene(c);
     name = c.name;
+    check_estimate(estimate_job(c), s.limits, s.jobs_dir);
   } catch (const std::exception& e) {
     // The key decides before the case does: a key already used names its job, whatever
     // case comes with it (a retry must not fail because the case file changed meanwhile).
@@ -119,6 +121,7 @@ json submit(Service& s, const json& params) {
         return to_json(protocol::SubmitResult{format_job_id(job->id), false});
       }
     }
+    if (dynamic_cast<const RpcError*>(&e)) throw;  // over a limit (admission.hpp)
     if (const auto* c = dynamic_cast<const sph::CaseError*>(&e)) {
       throw RpcError(ErrorCode::kInvalidCase, c->what(), {{"path", c->path()}});
     }
@@ -303,7 +306,9 @@ json dispatch(Service& s, SessionState& session, const protocol::Request& r, Han
 
 }  // namespace
 
-Handled handle_request(Service& service, SessionState& session, const protocol::Request& request) {
+namespace {
+
+Handled handle_now(Service& service, SessionState& session, const protocol::Request& request) {
   Handled out;
   const json id = request.id.value_or(json());
   try {
@@ -322,6 +327,22 @@ Handled handle_request(Service& service, SessionState& session, const protocol::
     }
   }
   return out;
+}
+
+}  // namespace
+
+Handled handle_request(Service& service, SessionState& session, const protocol::Request& request) {
+  // A case may take a while to validate (a polygon of many vertices): not on the network thread.
+  if (request.method == protocol::method::kJobSubmit && session.authenticated && service.offload) {
+    Handled out;
+    out.deferred = [&service, request] {
+      SessionState authenticated;
+      authenticated.authenticated = true;
+      return handle_now(service, authenticated, request).reply;
+    };
+    return out;
+  }
+  return handle_now(service, session, request);
 }
 
 }  // namespace sph::server

@@ -2,6 +2,9 @@ add_library(sph_service_test_support STATIC rpc_client.cpp service_fixtures.cpp)
 target_link_libraries(sph_service_test_support
   PUBLIC sph_server sph_protocol GTest::gtest spdlog::spdlog
   PRIVATE sph_warnings)
+# The in-process servers of the tests run their jobs in the real sph-worker.
+target_compile_definitions(sph_service_test_support PRIVATE SPH_WORKER_PATH="$<TARGET_FILE:sph-worker>")
+add_dependencies(sph_service_test_support sph-worker)
 
 sph_add_test(store_tests LABELS service
   SOURCES store_test.cpp
@@ -49,3 +52,13 @@ add_test(NAME dashboard_browser
 set_tests_properties(dashboard_browser PROPERTIES
   LABELS "service;browser" TIMEOUT 420 SKIP_RETURN_CODE 77
   ENVIRONMENT "SPH_SCREENSHOTS=${CMAKE_BINARY_DIR}/screenshots/dashboard")
+
+sph_add_test(isolation_tests LABELS service
+  SOURCES isolation_test.cpp
+  LIBS sph_service_test_support
+  TIMEOUT 300)
+
+sph_add_test(admission_tests LABELS unit
+  SOURCES admission_test.cpp
+  LIBS sph_server
+  TIMEOUT 120)

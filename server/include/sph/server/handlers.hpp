@@ -14,6 +14,7 @@
 
 #include "sph/protocol/jsonrpc.hpp"
 #include "sph/protocol/metrics_messages.hpp"
+#include "sph/server/admission.hpp"
 #include "sph/server/config.hpp"
 #include "sph/server/event_hub.hpp"
 #include "sph/server/metrics.hpp"
@@ -39,6 +40,9 @@ struct Service {
   const Metrics& metrics;
   // Open connections by state; the counters of `metrics` are filled in by server.metrics.
   std::function<protocol::ServerMetrics::Connections()> connection_states;
+  JobLimits limits;  // resolved (no zeros)
+  // Runs work off the network thread (job.submit's validation); empty: run it in place.
+  std::function<void(std::function<void()>)> offload;
 };
 
 // Per connection, kept by its session.
@@ -57,6 +61,9 @@ struct Handled {
   std::optional<Subscribe> subscribe;
   std::optional<std::int64_t> unsubscribe;
   bool close = false;  // after the reply is sent
+  // Work to run off the network thread (Service::offload) instead of `reply`: it returns the
+  // reply, which the session sends when it is done.
+  std::function<std::optional<protocol::Response>()> deferred;
 };
 
 Handled handle_request(Service& service, SessionState& session, const protocol::Request& request);

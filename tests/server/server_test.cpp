@@ -176,7 +176,9 @@ TEST(Server, ListsAndServesEveryResultFileButNothingElse) {
                           "snapshots", "half.csv.tmp", "nothing.csv", "./case.json"}) {
     const auto r = c->call("result.read", {{"job_id", id}, {"path", bad}});
     EXPECT_EQ(error_code(r), -32602) << bad;
-    if (r.error) EXPECT_EQ(r.error->data["path"], "/path") << bad;
+    if (r.error) {
+      EXPECT_EQ(r.error->data["path"], "/path") << bad;
+    }
   }
   EXPECT_EQ(error_code(c->call("result.list", {{"job_id", "job-999"}})), 1002);
 }

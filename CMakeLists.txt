@@ -31,6 +31,7 @@ if(SPH_WARNINGS_AS_ERRORS)
 endif()
 if(SPH_NATIVE)
   target_compile_options(sph_warnings INTERFACE -march=native)
+  target_compile_definitions(sph_warnings INTERFACE SPH_NATIVE_BUILD)  # no multi-versioning
 endif()
 if(SPH_SANITIZE)
   target_compile_options(sph_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)

@@ -88,7 +88,12 @@ ApiReply HttpApi::call(const std::string& method, json params) {
   request.params = std::move(params);
   SessionState state;
   state.authenticated = true;  // the caller checked the token
-  const Handled h = handle_request(service_, state, request);
+  Handled h = handle_request(service_, state, request);
+  // job.submit defers its validation (Handled::deferred). The API answers in the same call, so
+  // it runs it here: on the network thread, which a very large case then holds up (the JSON-RPC
+  // doors, TCP and WebSocket, offload it).
+  if (!h.reply && h.deferred) h.reply = h.deferred();
+  if (!h.reply) return {500, "application/json", R"({"error":{"message":"no reply"}})", {}};
   const protocol::Response& r = *h.reply;
   if (r.error) {
     return {

@@ -20,8 +20,8 @@
 #include "sph/server/data_dir.hpp"
 #include "sph/server/event_hub.hpp"
 #include "sph/server/handlers.hpp"
-#include "sph/server/metrics.hpp"
 #include "sph/server/local_executor.hpp"
+#include "sph/server/metrics.hpp"
 #include "sph/server/scheduler.hpp"
 #include "sph/server/store.hpp"
 #include "sph/server/tls.hpp"
@@ -111,11 +111,11 @@ void Server::start() {
   m.executor.emplace(eo, *m.log);
   m.scheduler.emplace(*m.store, m.hub, *m.executor, so, m.log);
   m.validators.emplace(2);
-  m.service.emplace(Service{
-      m.config, *m.store, m.hub, *m.scheduler, m.token, m.dir->jobs(),
-      std::chrono::steady_clock::now(), [&m] { return m.connections.load(); }, m.stopping, *m.log,
-      m.metrics, [&m] { return m.connection_states(); }, limits,
-      [&m](std::function<void()> f) { asio::post(*m.validators, std::move(f)); }});
+  m.service.emplace(
+      Service{m.config, *m.store, m.hub, *m.scheduler, m.token, m.dir->jobs(),
+              std::chrono::steady_clock::now(), [&m] { return m.connections.load(); }, m.stopping,
+              *m.log, m.metrics, [&m] { return m.connection_states(); }, limits,
+              [&m](std::function<void()> f) { asio::post(*m.validators, std::move(f)); }});
   m.setup_tls();
 
   const tcp::endpoint endpoint(asio::ip::make_address(c.host), c.port);

@@ -119,6 +119,21 @@ void WsSession::handle_message(const std::string& text) {
   }
   Handled h = handle_request(service_, state_, request);
   if (h.reply) send(std::make_shared<const std::string>(protocol::encode(*h.reply)));
+  if (h.deferred) {
+    // Validation off the network thread, as in Session: the reply comes back here when done.
+    auto run = [self = shared_from_this(), work = std::move(h.deferred)]() mutable {
+      auto reply = work();
+      auto executor = self->ws_.get_executor();
+      asio::post(executor, [self = std::move(self), reply = std::move(reply)] {
+        if (reply) self->send(std::make_shared<const std::string>(protocol::encode(*reply)));
+      });
+    };
+    if (service_.offload) {
+      service_.offload(std::move(run));
+    } else {
+      run();
+    }
+  }
   service_.log.debug("ws {}: {}", id_, request.method);
   if (h.subscribe) subscribe(h.subscribe->job_id, h.subscribe->after_seq);
   if (h.unsubscribe) unsubscribe(*h.unsubscribe);

@@ -2,55 +2,81 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <type_traits>
 
+#include "sph/hot_loop.hpp"
 #include "sph/pair_view.hpp"
 
 namespace sph {
 
+namespace {
+
+// Rows [lo, hi) of the pass.
+template <class Pairs>
+[[gnu::always_inline]] inline std::uint64_t renormalise_rows(const Particles& particles,
+                                                             const Pairs& pairs, std::size_t lo,
+                                                             std::size_t hi, StageFields& fields) {
+  const double* __restrict rho = particles.rho.data();
+  const double* __restrict vol = fields.vol.data();
+  for (std::size_t i = lo; i < hi; ++i) {
+    const double rhoi = rho[i];
+    double bxx = 0, bxy = 0, byy = 0, gx = 0, gy = 0, sx = 0, sy = 0;
+    pairs.for_each(i, [&](const Pair& q) {
+      const double fv = q.f * vol[q.j];
+      const double wx = -fv * q.dx;  // ∇_i W_ij V_j = F r_ij V_j
+      const double wy = -fv * q.dy;
+      bxx += q.dx * wx;
+      bxy += q.dx * wy;
+      byy += q.dy * wy;
+      const double drho = rho[q.j] - rhoi;
+      gx += drho * wx;
+      gy += drho * wy;
+      sx += wx;
+      sy += wy;
+    });
+    Eigen::Matrix2d b;
+    b << bxx, bxy, bxy, byy;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen;
+    eigen.computeDirect(b, Eigen::EigenvaluesOnly);
+    const double lambda = eigen.eigenvalues()[0];
+    const Eigen::Matrix2d l = lambda > kRenormalisationMinEigenvalue ? Eigen::Matrix2d(b.inverse())
+                                                                     : Eigen::Matrix2d::Identity();
+    fields.bxx[i] = bxx;
+    fields.bxy[i] = bxy;
+    fields.byy[i] = byy;
+    fields.lxx[i] = l(0, 0);
+    fields.lxy[i] = l(0, 1);
+    fields.lyy[i] = l(1, 1);
+    fields.lambda[i] = lambda;
+    fields.grad_rho[0][i] = l(0, 0) * gx + l(0, 1) * gy;
+    fields.grad_rho[1][i] = l(1, 0) * gx + l(1, 1) * gy;
+    fields.grad_sum[0][i] = sx;
+    fields.grad_sum[1][i] = sy;
+  }
+  return 0;
+}
+
+// The single-resolution loop, multi-versioned (hot_loop.hpp).
+SPH_HOT_LOOP std::uint64_t uniform_renormalisation(const Particles& particles,
+                                                   const PairView<UniformSmoothing>& pairs,
+                                                   std::size_t lo, std::size_t hi,
+                                                   StageFields& fields) {
+  return renormalise_rows(particles, pairs, lo, hi, fields);
+}
+
+}  // namespace
+
 void compute_renormalisation(const Particles& particles, const NeighbourSearch& neighbours,
                              const Physics& physics, std::size_t rows, StageFields& fields) {
   static_assert(kDim == 2, "the pass is written out for 2D");
-  const double* __restrict rho = particles.rho.data();
-  const double* __restrict vol = fields.vol.data();
-
   with_pair_view(particles, neighbours, physics, [&](const auto& pairs) {
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < rows; ++i) {
-      const double rhoi = rho[i];
-      double bxx = 0, bxy = 0, byy = 0, gx = 0, gy = 0, sx = 0, sy = 0;
-      pairs.for_each(i, [&](const Pair& q) {
-        const double fv = q.f * vol[q.j];
-        const double wx = -fv * q.dx;  // ∇_i W_ij V_j = F r_ij V_j
-        const double wy = -fv * q.dy;
-        bxx += q.dx * wx;
-        bxy += q.dx * wy;
-        byy += q.dy * wy;
-        const double drho = rho[q.j] - rhoi;
-        gx += drho * wx;
-        gy += drho * wy;
-        sx += wx;
-        sy += wy;
-      });
-      Eigen::Matrix2d b;
-      b << bxx, bxy, bxy, byy;
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen;
-      eigen.computeDirect(b, Eigen::EigenvaluesOnly);
-      const double lambda = eigen.eigenvalues()[0];
-      const Eigen::Matrix2d l = lambda > kRenormalisationMinEigenvalue
-                                    ? Eigen::Matrix2d(b.inverse())
-                                    : Eigen::Matrix2d::Identity();
-      fields.bxx[i] = bxx;
-      fields.bxy[i] = bxy;
-      fields.byy[i] = byy;
-      fields.lxx[i] = l(0, 0);
-      fields.lxy[i] = l(0, 1);
-      fields.lyy[i] = l(1, 1);
-      fields.lambda[i] = lambda;
-      fields.grad_rho[0][i] = l(0, 0) * gx + l(0, 1) * gy;
-      fields.grad_rho[1][i] = l(1, 0) * gx + l(1, 1) * gy;
-      fields.grad_sum[0][i] = sx;
-      fields.grad_sum[1][i] = sy;
-    }
+    parallel_rows(rows, [&](std::size_t lo, std::size_t hi) {
+      if constexpr (std::is_same_v<std::decay_t<decltype(pairs)>, PairView<UniformSmoothing>>) {
+        return uniform_renormalisation(particles, pairs, lo, hi, fields);
+      } else {
+        return renormalise_rows(particles, pairs, lo, hi, fields);
+      }
+    });
   });
 }
 

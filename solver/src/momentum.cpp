@@ -1,8 +1,10 @@
 #include "sph/momentum.hpp"
 
 #include <cmath>
+#include <type_traits>
 
 #include "sph/continuity.hpp"
+#include "sph/hot_loop.hpp"
 #include "sph/pair_view.hpp"
 
 namespace sph {
@@ -11,8 +13,10 @@ namespace {
 // kSeparateViscous: the viscous term reads fields.u_viscous instead of the particle velocity
 // (no-slip ghosts). A template parameter so that scenes without it pay no extra loads.
 template <bool kSeparateViscous, class Pairs>
-std::uint64_t rates_pass(const Particles& particles, const Pairs& pairs, const Physics& physics,
-                         std::size_t rows, StageFields& fields) {
+[[gnu::always_inline]] inline std::uint64_t rates_rows(const Particles& particles,
+                                                       const Pairs& pairs, const Physics& physics,
+                                                       std::size_t lo, std::size_t hi,
+                                                       StageFields& fields) {
   static_assert(kDim == 2, "the pass is written out for 2D");
   const double* __restrict u = particles.u[0].data();
   const double* __restrict v = particles.u[1].data();
@@ -31,8 +35,7 @@ std::uint64_t rates_pass(const Particles& particles, const Pairs& pairs, const P
   const double fx = physics.body_force[0], fy = physics.body_force[1];
 
   std::uint64_t total = 0;
-#pragma omp parallel for schedule(static) reduction(+ : total)
-  for (std::size_t i = 0; i < rows; ++i) {
+  for (std::size_t i = lo; i < hi; ++i) {
     if (kind[i] != Kind::kFluid) {
       fields.drho[i] = 0.0;
       fields.du[0][i] = 0.0;
@@ -75,14 +78,41 @@ std::uint64_t rates_pass(const Particles& particles, const Pairs& pairs, const P
   return total;
 }
 
+// The single-resolution loops, multi-versioned (hot_loop.hpp).
+using UniformPairs = PairView<UniformSmoothing>;
+SPH_HOT_LOOP std::uint64_t uniform_rates(const Particles& particles, const UniformPairs& pairs,
+                                         const Physics& physics, std::size_t lo, std::size_t hi,
+                                         StageFields& fields) {
+  return rates_rows<false>(particles, pairs, physics, lo, hi, fields);
+}
+SPH_HOT_LOOP std::uint64_t uniform_rates_separate(const Particles& particles,
+                                                  const UniformPairs& pairs, const Physics& physics,
+                                                  std::size_t lo, std::size_t hi,
+                                                  StageFields& fields) {
+  return rates_rows<true>(particles, pairs, physics, lo, hi, fields);
+}
+
+template <class Pairs>
+std::uint64_t rows_of(const Particles& particles, const Pairs& pairs, const Physics& physics,
+                      std::size_t lo, std::size_t hi, StageFields& fields) {
+  const bool separate = fields.separate_viscous_velocity;
+  if constexpr (std::is_same_v<Pairs, UniformPairs>) {
+    return separate ? uniform_rates_separate(particles, pairs, physics, lo, hi, fields)
+                    : uniform_rates(particles, pairs, physics, lo, hi, fields);
+  } else {
+    return separate ? rates_rows<true>(particles, pairs, physics, lo, hi, fields)
+                    : rates_rows<false>(particles, pairs, physics, lo, hi, fields);
+  }
+}
+
 }  // namespace
 
 std::uint64_t compute_rates(const Particles& particles, const NeighbourSearch& neighbours,
                             const Physics& physics, std::size_t rows, StageFields& fields) {
   return with_pair_view(particles, neighbours, physics, [&](const auto& pairs) {
-    return fields.separate_viscous_velocity
-               ? rates_pass<true>(particles, pairs, physics, rows, fields)
-               : rates_pass<false>(particles, pairs, physics, rows, fields);
+    return parallel_rows(rows, [&](std::size_t lo, std::size_t hi) {
+      return rows_of(particles, pairs, physics, lo, hi, fields);
+    });
   });
 }
 

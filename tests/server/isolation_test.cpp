@@ -98,7 +98,8 @@ TEST(Isolation, WorkersKilledAtRandomMomentsResumeWithEverySampleOnce) {
   config.checkpoint_interval_s = 0.1;
   LiveServer server(config);
   auto c = server.client();
-  const json case_json = taylor_green(0.05, 10.0);
+  // Long enough that 20 kills land before the end on an idle machine too (about 0.2 s each).
+  const json case_json = taylor_green(0.05, 40.0);
   const std::string reference = submit(*c, case_json);
   const std::string victim = submit(*c, case_json);
 

@@ -1,0 +1,35 @@
+// The hot pair loops in a portable build. A pass's loop over its rows is compiled twice, for the
+// x86-64 baseline and for x86-64-v3 (AVX2, FMA), and the loader picks the one this CPU runs (GCC
+// function multi-versioning, an ifunc): the default build stays portable (SPH_NATIVE off) and
+// loses little against -march=native. A native build (SPH_NATIVE) compiles the loop once.
+#pragma once
+
+#include <omp.h>
+
+#include <cstddef>
+#include <cstdint>
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(SPH_NATIVE_BUILD)
+#define SPH_HOT_LOOP __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define SPH_HOT_LOOP
+#endif
+
+namespace sph {
+
+// Calls rows(lo, hi) for each thread's share of [0, n), as `omp parallel for schedule(static)`
+// would split it, and sums what the calls return. The loop itself then lives in a function that
+// can be multi-versioned (an OpenMP region's body cannot).
+template <class Rows>
+std::uint64_t parallel_rows(std::size_t n, Rows&& rows) {
+  std::uint64_t total = 0;
+#pragma omp parallel reduction(+ : total)
+  {
+    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    total += rows(n * t / nt, n * (t + 1) / nt);
+  }
+  return total;
+}
+
+}  // namespace sph

@@ -103,22 +103,25 @@ TEST(PairView, LevelPathOnOneLevelGivesTheUniformRates) {
   const StageFields uniform = s.rates(nb);
   s.physics.levels = LevelKernels(s.physics.kernel.h, 1);  // two levels: the level path runs
   const StageFields levels = s.rates(nb);
-  // To round-off: the level path scales the diffusion sum by h_ij/h_0 = 1, which changes where
-  // the compiler fuses multiply and add, not the value beyond the last bits.
+  // To round-off: the level path scales the diffusion sum by h_ij/h_0 = 1, and the uniform path
+  // may run the x86-64-v3 build of the loop (hot_loop.hpp): both change where multiply and add
+  // are fused, not the value beyond the last bits.
   const auto near = [](double a, double b, double scale) {
     return std::abs(a - b) <= 1e-12 * scale;
   };
-  double drho = 0, du = 0;
+  double drho = 0, du = 0, grad = 0;
   for (std::size_t i = 0; i < s.rows; ++i) {
     drho = std::max(drho, std::abs(uniform.drho[i]));
     du = std::max(du, std::hypot(uniform.du[0][i], uniform.du[1][i]));
+    grad = std::max(grad, std::hypot(uniform.grad_rho[0][i], uniform.grad_rho[1][i]));
   }
   for (std::size_t i = 0; i < s.rows; ++i) {
     ASSERT_TRUE(near(uniform.drho[i], levels.drho[i], drho)) << i;
     ASSERT_TRUE(near(uniform.du[0][i], levels.du[0][i], du)) << i;
     ASSERT_TRUE(near(uniform.du[1][i], levels.du[1][i], du)) << i;
-    ASSERT_EQ(uniform.grad_rho[0][i], levels.grad_rho[0][i]) << i;
-    ASSERT_EQ(uniform.lambda[i], levels.lambda[i]) << i;
+    ASSERT_TRUE(near(uniform.grad_rho[0][i], levels.grad_rho[0][i], grad)) << i;
+    ASSERT_TRUE(near(uniform.grad_rho[1][i], levels.grad_rho[1][i], grad)) << i;
+    ASSERT_TRUE(near(uniform.lambda[i], levels.lambda[i], 1.0)) << i;
   }
 }
 

@@ -111,35 +111,48 @@ void NeighbourSearch::scan(const std::array<std::vector<double>, kDim>& r, std::
   }
 }
 
-void NeighbourSearch::build_lists(const std::array<std::vector<double>, kDim>& r,
-                                  std::size_t rows) {
-  sort_into_cells(r);
+namespace {
 
-  // One scan of the candidates: each thread fills its own buffer for a contiguous range of rows
-  // (per-row counts go to offsets_), then the buffers are copied into place. The list is the
-  // same whatever the number of threads.
-  offsets_.assign(rows + 1, 0);
-  thread_buffers_.resize(static_cast<std::size_t>(omp_get_max_threads()));
+// The list in compressed-row form from row(i, push), which pushes row i's neighbours: each thread
+// fills its own buffer for a contiguous range of rows (per-row counts go to offsets), then the
+// buffers are copied into place. The list is the same whatever the number of threads.
+template <class Row>
+void fill_rows(std::size_t rows, std::vector<std::vector<std::uint32_t>>& buffers,
+               std::vector<std::uint32_t>& offsets, std::vector<std::uint32_t>& indices,
+               Row&& row) {
+  offsets.assign(rows + 1, 0);
+  buffers.resize(static_cast<std::size_t>(omp_get_max_threads()));
 #pragma omp parallel
   {
     const auto nt = static_cast<std::size_t>(omp_get_num_threads());
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const std::size_t lo = rows * t / nt, hi = rows * (t + 1) / nt;
-    auto& buf = thread_buffers_[t];
+    auto& buf = buffers[t];
     buf.clear();
+    const auto push = [&buf](std::uint32_t j) { buf.push_back(j); };
     for (std::size_t i = lo; i < hi; ++i) {
       const std::size_t before = buf.size();
-      scan(r, i, [&](std::uint32_t j) { buf.push_back(j); });
-      offsets_[i + 1] = static_cast<std::uint32_t>(buf.size() - before);
+      row(i, push);
+      offsets[i + 1] = static_cast<std::uint32_t>(buf.size() - before);
     }
 #pragma omp barrier
 #pragma omp single
     {
-      for (std::size_t i = 0; i < rows; ++i) offsets_[i + 1] += offsets_[i];
-      indices_.resize(offsets_[rows]);
+      for (std::size_t i = 0; i < rows; ++i) offsets[i + 1] += offsets[i];
+      indices.resize(offsets[rows]);
     }
-    if (lo < hi) std::copy(buf.begin(), buf.end(), indices_.begin() + offsets_[lo]);
+    if (lo < hi) std::copy(buf.begin(), buf.end(), indices.begin() + offsets[lo]);
   }
+}
+
+}  // namespace
+
+void NeighbourSearch::build_lists(const std::array<std::vector<double>, kDim>& r,
+                                  std::size_t rows) {
+  sort_into_cells(r);
+
+  fill_rows(rows, thread_buffers_, offsets_, indices_,
+            [&](std::size_t i, const auto& push) { scan(r, i, push); });
 
   if (&r != &built_at_) built_at_ = r;
   rows_ = rows;
@@ -182,40 +195,19 @@ void NeighbourSearch::update(const Particles& p, std::span<const std::uint32_t> 
 
   // Each row: the old row renumbered (removed particles dropped) and its added pairs; a row with
   // no old row is searched. Built as build_lists() does, thread by thread.
-  std::vector<std::uint32_t> offsets(rows + 1, 0);
-  std::vector<std::uint32_t> indices;
-  thread_buffers_.resize(static_cast<std::size_t>(omp_get_max_threads()));
-#pragma omp parallel
-  {
-    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const std::size_t lo = rows * t / nt, hi = rows * (t + 1) / nt;
-    auto& buf = thread_buffers_[t];
-    buf.clear();
-    for (std::size_t i = lo; i < hi; ++i) {
-      const std::size_t before = buf.size();
-      const std::uint32_t o = old_index[i];
-      if (o != kAdded && o < old_rows) {
-        for (std::uint32_t k = offsets_[o]; k < offsets_[o + 1]; ++k) {
-          const std::uint32_t j = new_of_old[indices_[k]];
-          if (j != kAdded) buf.push_back(j);
-        }
-        for (std::uint32_t k = extra_count[i]; k < extra_count[i + 1]; ++k) {
-          buf.push_back(extra[k].second);
-        }
-      } else {
-        scan(ref, i, [&](std::uint32_t j) { buf.push_back(j); });
-      }
-      offsets[i + 1] = static_cast<std::uint32_t>(buf.size() - before);
+  std::vector<std::uint32_t> offsets, indices;
+  fill_rows(rows, thread_buffers_, offsets, indices, [&](std::size_t i, const auto& push) {
+    const std::uint32_t o = old_index[i];
+    if (o == kAdded || o >= old_rows) {
+      scan(ref, i, push);
+      return;
     }
-#pragma omp barrier
-#pragma omp single
-    {
-      for (std::size_t i = 0; i < rows; ++i) offsets[i + 1] += offsets[i];
-      indices.resize(offsets[rows]);
+    for (std::uint32_t k = offsets_[o]; k < offsets_[o + 1]; ++k) {
+      const std::uint32_t j = new_of_old[indices_[k]];
+      if (j != kAdded) push(j);
     }
-    if (lo < hi) std::copy(buf.begin(), buf.end(), indices.begin() + offsets[lo]);
-  }
+    for (std::uint32_t k = extra_count[i]; k < extra_count[i + 1]; ++k) push(extra[k].second);
+  });
   offsets_ = std::move(offsets);
   indices_ = std::move(indices);
   built_at_ = std::move(ref);

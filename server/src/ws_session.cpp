@@ -169,6 +169,12 @@ void WsSession::on_event(const StoredEvent& e) {
   const auto it = subscriptions_.find(e.job_id);
   if (it == subscriptions_.end()) return;
   Subscription& sub = it->second;
+  if (e.ends_stream) {
+    // The job was deleted: the final event says so and the subscription ends (as in Session).
+    send(e.line);
+    unsubscribe(e.job_id);
+    return;
+  }
   if (e.seq <= sub.last_sent) return;
   if (!sub.behind && e.seq == sub.last_sent + 1 && outbox_bytes_ < kPumpHighWater) {
     send(e.line);

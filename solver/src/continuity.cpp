@@ -13,9 +13,9 @@ namespace {
 
 // Rows [lo, hi) of the pass.
 template <class Pairs>
-[[gnu::always_inline]] inline std::uint64_t renormalise_rows(const Particles& particles,
-                                                             const Pairs& pairs, std::size_t lo,
-                                                             std::size_t hi, StageFields& fields) {
+[[gnu::always_inline]] inline void renormalise_rows(const Particles& particles, const Pairs& pairs,
+                                                    std::size_t lo, std::size_t hi,
+                                                    StageFields& fields) {
   const double* __restrict rho = particles.rho.data();
   const double* __restrict vol = fields.vol.data();
   for (std::size_t i = lo; i < hi; ++i) {
@@ -53,15 +53,13 @@ template <class Pairs>
     fields.grad_sum[0][i] = sx;
     fields.grad_sum[1][i] = sy;
   }
-  return 0;
 }
 
 // The single-resolution loop, multi-versioned (hot_loop.hpp).
-SPH_HOT_LOOP std::uint64_t uniform_renormalisation(const Particles& particles,
-                                                   const PairView<UniformSmoothing>& pairs,
-                                                   std::size_t lo, std::size_t hi,
-                                                   StageFields& fields) {
-  return renormalise_rows(particles, pairs, lo, hi, fields);
+SPH_HOT_LOOP void uniform_renormalisation(const Particles& particles,
+                                          const PairView<UniformSmoothing>& pairs, std::size_t lo,
+                                          std::size_t hi, StageFields& fields) {
+  renormalise_rows(particles, pairs, lo, hi, fields);
 }
 
 }  // namespace
@@ -72,9 +70,9 @@ void compute_renormalisation(const Particles& particles, const NeighbourSearch& 
   with_pair_view(particles, neighbours, physics, [&](const auto& pairs) {
     parallel_rows(rows, [&](std::size_t lo, std::size_t hi) {
       if constexpr (std::is_same_v<std::decay_t<decltype(pairs)>, PairView<UniformSmoothing>>) {
-        return uniform_renormalisation(particles, pairs, lo, hi, fields);
+        uniform_renormalisation(particles, pairs, lo, hi, fields);
       } else {
-        return renormalise_rows(particles, pairs, lo, hi, fields);
+        renormalise_rows(particles, pairs, lo, hi, fields);
       }
     });
   });

@@ -193,5 +193,45 @@ TEST_F(HttpDoor, TheWebSocketStreamsEventsInSeqOrderAndStopsWithTheServer) {
   EXPECT_TRUE(ec);
 }
 
+TEST_F(HttpDoor, ADeletedJobEndsItsWebSocketStream) {
+  auto c = server_->client();
+  const std::string id = c->result("job.submit", {{"case", small_case()}})["job_id"];
+  wait_for_job(*c, id, [](const json& j) { return j["state"] == "succeeded"; });
+  asio::io_context io;
+  websocket::stream<beast::tcp_stream> ws(io);
+  beast::get_lowest_layer(ws).connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port_));
+  ws.set_option(websocket::stream_base::decorator([&](websocket::request_type& req) {
+    req.set(http::field::sec_websocket_protocol, "sph.jsonrpc, bearer." + server_->token());
+  }));
+  ws.handshake("127.0.0.1", "/ws");
+  const auto receive = [&] {
+    beast::flat_buffer b;
+    ws.read(b);
+    return json::parse(beast::buffers_to_string(b.data()));
+  };
+  ws.write(asio::buffer(json({{"jsonrpc", "2.0"},
+                              {"id", 1},
+                              {"method", "job.subscribe"},
+                              {"params", {{"job_id", id}, {"after_seq", 0}}}})
+                            .dump()));
+  for (;;) {  // the stored stream, up to its final state
+    const json m = receive();
+    if (m.contains("params") && is_final_state(m["params"])) break;
+  }
+  EXPECT_TRUE(c->result("job.delete", {{"job_id", id}})["deleted"].get<bool>());
+  json last;
+  do {
+    last = receive();
+  } while (!last.contains("params"));
+  EXPECT_EQ(last["params"]["state"], "deleted");
+  // The subscription ended: nothing follows the deleted event.
+  ws.write(asio::buffer(
+      json({{"jsonrpc", "2.0"}, {"id", 2}, {"method", "server.status"}, {"params", json::object()}})
+          .dump()));
+  const json status = receive();
+  EXPECT_EQ(status["id"], 2);
+  EXPECT_FALSE(status.contains("method")) << "an event came after the deleted one: " << status;
+}
+
 }  // namespace
 }  // namespace sph::test

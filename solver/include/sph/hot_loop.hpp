@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(SPH_NATIVE_BUILD)
 #define SPH_HOT_LOOP __attribute__((target_clones("arch=x86-64-v3", "default")))
@@ -18,18 +19,33 @@
 namespace sph {
 
 // Calls rows(lo, hi) for each thread's share of [0, n), as `omp parallel for schedule(static)`
-// would split it, and sums what the calls return. The loop itself then lives in a function that
-// can be multi-versioned (an OpenMP region's body cannot).
+// would split it, and sums what the calls return (when they return a count). The loop itself
+// then lives in a function that can be multi-versioned (an OpenMP region's body cannot).
 template <class Rows>
-std::uint64_t parallel_rows(std::size_t n, Rows&& rows) {
-  std::uint64_t total = 0;
-#pragma omp parallel reduction(+ : total)
-  {
+auto parallel_rows(std::size_t n, Rows&& rows) {
+  const auto share = [n](std::size_t& lo, std::size_t& hi) {
     const auto nt = static_cast<std::size_t>(omp_get_num_threads());
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    total += rows(n * t / nt, n * (t + 1) / nt);
+    lo = n * t / nt;
+    hi = n * (t + 1) / nt;
+  };
+  if constexpr (std::is_void_v<std::invoke_result_t<Rows&, std::size_t, std::size_t>>) {
+#pragma omp parallel
+    {
+      std::size_t lo = 0, hi = 0;
+      share(lo, hi);
+      rows(lo, hi);
+    }
+  } else {
+    std::uint64_t total = 0;
+#pragma omp parallel reduction(+ : total)
+    {
+      std::size_t lo = 0, hi = 0;
+      share(lo, hi);
+      total += rows(lo, hi);
+    }
+    return total;
   }
-  return total;
 }
 
 }  // namespace sph

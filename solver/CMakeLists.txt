@@ -25,6 +25,8 @@ add_library(sph_solver
   src/packing.cpp
   src/particles.cpp
   src/probes.cpp
+  src/refinement.cpp
+  src/refinement_region.cpp
   src/scene.cpp
   src/shifting.cpp
   src/simulation.cpp

@@ -9,6 +9,7 @@
 #include "sph/open_boundary.hpp"
 #include "sph/packing.hpp"
 #include "sph/probes.hpp"
+#include "sph/refinement.hpp"
 #include "sph/simulation.hpp"
 #include "sph/still_water.hpp"
 
@@ -22,12 +23,16 @@ Simulation assemble(const Scene& scene, RunOptions options) {
   if (scene.hydrostatic) sim.add_module(std::make_unique<Gravity>(scene));
   // Bodies before their ghosts: they take the fluid out of the bodies, and at every stage place
   // the moving ones before the ghosts take their values.
-  Bodies* bodies = nullptr;
-  if (!scene.input.bodies.empty()) {
-    auto b = std::make_unique<Bodies>(scene);
-    bodies = b.get();
-    sim.add_module(std::move(b));
+  std::unique_ptr<Bodies> made_bodies;
+  if (!scene.input.bodies.empty()) made_bodies = std::make_unique<Bodies>(scene);
+  Bodies* bodies = made_bodies.get();
+  // Refinement before the bodies: the lattice is split first, so that a body takes the fluid
+  // out of itself at the finest spacing; and its after_step runs before any module changes the
+  // particle set (an open boundary), while the neighbour cells still index the particles.
+  if (!scene.input.refinement.empty()) {
+    sim.add_module(std::make_unique<Refinement>(scene, bodies));
   }
+  if (made_bodies) sim.add_module(std::move(made_bodies));
   if (bodies || scene.open_channel) {
     // One ghost boundary for the walls (along the open buffers too) and the bodies.
     if (bodies || !scene.input.walls.empty()) sim.add_module(make_ghost_boundary(scene, bodies));

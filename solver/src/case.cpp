@@ -1,7 +1,12 @@
 #include "sph/case.hpp"
 
+#include "sph/body_geometry.hpp"
 #include "sph/json_reader.hpp"
+#include "sph/refinement_region.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -340,6 +345,73 @@ std::vector<BodySpec> read_bodies(const nlohmann::json& v, const std::string& pa
   return bodies;
 }
 
+std::vector<RefinementSpec> read_refinement(const nlohmann::json& v, const std::string& path,
+                                            const Case& c) {
+  if (!v.is_array()) throw CaseError(path, "must be an array of refinement regions");
+  std::vector<RefinementSpec> regions;
+  std::vector<std::shared_ptr<const BodyGeometry>> bodies;
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    JsonReader r(v[k], path + "/" + std::to_string(k));
+    RefinementSpec s;
+    const std::int64_t level = r.integer("level");
+    r.require(level >= 1 && level <= 8, "level", "must be in [1, 8] (level 0 is the coarsest, dx)");
+    s.level = static_cast<int>(level);
+    const int shapes = int(r.has("box")) + int(r.has("circle")) + int(r.has("body"));
+    if (shapes != 1)
+      throw CaseError(r.path(), "needs exactly one of \"box\", \"circle\", \"body\"");
+    std::shared_ptr<const BodyGeometry> body;
+    if (r.has("box")) {
+      s.shape = RegionShape::kBox;
+      JsonReader b = r.object("box");
+      s.min = b.vector("min");
+      s.max = b.vector("max");
+      b.finish();
+      r.require((s.max.array() > s.min.array()).all(), "box", "is empty: min must lie below max");
+    } else if (r.has("circle")) {
+      s.shape = RegionShape::kCircle;
+      JsonReader b = r.object("circle");
+      s.centre = b.vector("centre");
+      s.radius = b.number("radius");
+      b.require(s.radius > 0, "radius", "must be > 0 (the region is empty)");
+      b.finish();
+    } else {
+      s.shape = RegionShape::kBody;
+      s.body = r.string("body");
+      const auto it = std::find_if(c.bodies.begin(), c.bodies.end(),
+                                   [&](const BodySpec& b) { return b.name == s.body; });
+      r.require(it != c.bodies.end(), "body", "names no body of the case's \"bodies\"");
+      body = make_body_geometry(*it);
+      s.distance = r.number("distance");
+      r.require(s.distance > 0, "distance", "must be > 0 (the band is empty)");
+      s.wake = r.number("wake", 0.0);
+      r.require(s.wake >= 0, "wake", "must be >= 0");
+    }
+    r.finish();
+    regions.push_back(s);
+    bodies.push_back(std::move(body));
+  }
+  // Nesting: every point of a level k region's outline inside the domain lies inside the level
+  // k - 1 regions (level 1 inside the domain, which is level 0).
+  const RefinementRegions all(regions, bodies);
+  const double spacing = 0.25 * c.dx;
+  const double tol = 1e-9 * (c.domain.max - c.domain.min).norm();
+  for (std::size_t k = 0; k < regions.size(); ++k) {
+    const int level = regions[k].level;
+    if (level == 1) continue;
+    for (const Vec& x : all.regions()[k].outline(spacing)) {
+      const bool in_domain =
+          (x.array() > c.domain.min.array()).all() && (x.array() < c.domain.max.array()).all();
+      if (in_domain && all.distance(level - 1, x) > tol) {
+        throw CaseError(path + "/" + std::to_string(k),
+                        fmt::format("is not nested: its point ({:.4g}, {:.4g}) lies outside every "
+                                    "level {} region (level k must lie inside level k - 1)",
+                                    x[0], x[1], level - 1));
+      }
+    }
+  }
+  return regions;
+}
+
 }  // namespace
 
 Case Case::from_json(const nlohmann::json& j) {
@@ -387,6 +459,9 @@ Case Case::from_json(const nlohmann::json& j) {
     dz->require(s.reynolds > 0, "reynolds", "must be > 0");
     dz->finish();
     c.damping = s;
+  }
+  if (r.has("refinement")) {
+    c.refinement = read_refinement(r.value("refinement"), r.path_of("refinement"), c);
   }
   r.finish();
   if (c.inflow.has_value() != c.outflow.has_value()) {

@@ -5,6 +5,24 @@
 
 namespace sph {
 
+InitialState initial_state(const Scene& scene, const Physics& physics, const Vec& r) {
+  InitialState s;
+  double p = scene.input.initial.background_pressure;
+  switch (scene.input.initial.flow) {
+    case InitialFlow::kRest:
+      break;
+    case InitialFlow::kUniform:
+      s.u = scene.input.initial.velocity;
+      break;
+    case InitialFlow::kTaylorGreen:
+      s.u = scene.taylor_green->velocity(r, 0.0);
+      p += scene.taylor_green->pressure(r, 0.0);
+      break;
+  }
+  s.rho = physics.density(p);
+  return s;
+}
+
 void add_fluid_lattice(const Scene& scene, const Physics& physics, Particles& particles) {
   static_assert(kDim == 2);
   const double dx = scene.dx;
@@ -24,21 +42,8 @@ void add_fluid_lattice(const Scene& scene, const Physics& physics, Particles& pa
       const double shift = hexagonal && j % 2 == 1 ? 0.5 : 0.0;
       for (int i = 0; i < nx; ++i) {
         const Vec r = block.min + Vec((i + 0.5 + shift) * ax, (j + 0.5) * ay);
-        Vec u = Vec::Zero();
-        double p = scene.input.initial.background_pressure;
-        switch (scene.input.initial.flow) {
-          case InitialFlow::kRest:
-            break;
-          case InitialFlow::kUniform:
-            u = scene.input.initial.velocity;
-            break;
-          case InitialFlow::kTaylorGreen:
-            u = scene.taylor_green->velocity(r, 0.0);
-            p += scene.taylor_green->pressure(r, 0.0);
-            break;
-        }
-        const double rho = physics.density(p);
-        particles.add(r, u, rho, rho * ax * ay, Kind::kFluid);
+        const InitialState s = initial_state(scene, physics, r);
+        particles.add(r, s.u, s.rho, s.rho * ax * ay, Kind::kFluid);
       }
     }
   }

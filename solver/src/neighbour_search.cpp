@@ -10,13 +10,34 @@
 namespace sph {
 
 NeighbourSearch::NeighbourSearch(const Vec& lo, const Vec& hi, const Periodicity& periodicity,
-                                 double support, double skin)
-    : lo_(lo), periodicity_(periodicity), support_(support), skin_(skin), radius_(support + skin) {
+                                 double support, double skin, int finest_level)
+    : lo_(lo),
+      periodicity_(periodicity),
+      support_(support),
+      skin_(skin),
+      radius_(support + skin),
+      finest_(finest_level) {
+  if (finest_ < 0 || finest_ >= kLevels) {
+    throw std::invalid_argument(fmt::format("refinement level {} is out of [0, 8]", finest_));
+  }
+  const auto support_of = [&](int k) { return support / static_cast<double>(1 << k); };
+  // Cells as large as the finest pair's radius; each level scans the rings its coarsest pair
+  // (with level 0) needs.
+  const double cell = 0.5 * (support_of(finest_) + support_of(finest_)) + skin;
+  for (int k = 0; k <= finest_; ++k) {
+    for (int l = 0; l <= finest_; ++l) {
+      const double radius = 0.5 * (support_of(k) + support_of(l)) + skin;
+      pair_radius2_[static_cast<std::size_t>(k * kLevels + l)] = radius * radius;
+    }
+    rings_[static_cast<std::size_t>(k)] =
+        static_cast<int>(std::ceil((0.5 * (support_of(k) + support) + skin) / cell - 1e-12));
+  }
+  point_rings_ = static_cast<int>(std::ceil(radius_ / cell - 1e-12));
   for (int d = 0; d < kDim; ++d) {
     const auto k = static_cast<std::size_t>(d);
     const double extent = hi[d] - lo[d];
-    const int n = std::max(1, static_cast<int>(std::floor(extent / radius_)));
-    if (periodicity_.periodic(d) && n < 3) {
+    const int n = std::max(1, static_cast<int>(std::floor(extent / cell)));
+    if (periodicity_.periodic(d) && n < 2 * point_rings_ + 1) {
       throw std::invalid_argument(fmt::format(
           "the periodic box is {} long along axis {}, less than three kernel supports ({}): "
           "use a smaller dx or a larger domain",
@@ -64,6 +85,7 @@ std::vector<std::uint32_t> NeighbourSearch::cell_order(const Particles& p, std::
 }
 
 void NeighbourSearch::build(const Particles& p, std::size_t rows) {
+  level_ = p.level.data();
   build_lists(p.r, rows);
   ++builds_;
 }
@@ -111,6 +133,35 @@ void NeighbourSearch::scan(const std::array<std::vector<double>, kDim>& r, std::
   }
 }
 
+template <class Visit>
+void NeighbourSearch::scan_levels(const std::array<std::vector<double>, kDim>& r, std::size_t i,
+                                  Visit&& visit) const {
+  static_assert(kDim == 2);
+  const double* x = r[0].data();
+  const double* y = r[1].data();
+  const std::size_t li = level_[i];
+  const double* r2max = pair_radius2_.data() + li * kLevels;
+  const int rings = rings_[li];
+  const int cx0 = static_cast<int>(cell_[i] % cells_[0]);
+  const int cy0 = static_cast<int>(cell_[i] / cells_[0]);
+  for (int oy = -rings; oy <= rings; ++oy) {
+    const int cy = neighbour_cell(1, cy0 + oy);
+    if (cy < 0) continue;
+    for (int ox = -rings; ox <= rings; ++ox) {
+      const int cx = neighbour_cell(0, cx0 + ox);
+      if (cx < 0) continue;
+      const std::size_t c = static_cast<std::size_t>(cy) * cells_[0] + cx;
+      for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+        const std::uint32_t j = sorted_[k];
+        if (j == i) continue;
+        const double dx = periodicity_.delta(0, x[j] - x[i]);
+        const double dy = periodicity_.delta(1, y[j] - y[i]);
+        if (dx * dx + dy * dy < r2max[level_[j]]) visit(j);
+      }
+    }
+  }
+}
+
 namespace {
 
 // The list in compressed-row form from row(i, push), which pushes row i's neighbours: each thread
@@ -151,8 +202,13 @@ void NeighbourSearch::build_lists(const std::array<std::vector<double>, kDim>& r
                                   std::size_t rows) {
   sort_into_cells(r);
 
-  fill_rows(rows, thread_buffers_, offsets_, indices_,
-            [&](std::size_t i, const auto& push) { scan(r, i, push); });
+  if (finest_ == 0) {
+    fill_rows(rows, thread_buffers_, offsets_, indices_,
+              [&](std::size_t i, const auto& push) { scan(r, i, push); });
+  } else {
+    fill_rows(rows, thread_buffers_, offsets_, indices_,
+              [&](std::size_t i, const auto& push) { scan_levels(r, i, push); });
+  }
 
   if (&r != &built_at_) built_at_ = r;
   rows_ = rows;
@@ -163,6 +219,13 @@ void NeighbourSearch::update(const Particles& p, std::span<const std::uint32_t> 
                              std::size_t rows) {
   const std::size_t n = p.size();
   const std::size_t old_rows = rows_;
+  level_ = p.level.data();
+  const auto scan_any = [&](const auto& r, std::size_t i, const auto& visit) {
+    if (finest_ == 0)
+      scan(r, i, visit);
+    else
+      scan_levels(r, i, visit);
+  };
   // The new index of each old particle (kAdded for a removed one), and the reference positions.
   std::vector<std::uint32_t> new_of_old(built_size_, kAdded);
   std::array<std::vector<double>, kDim> ref;
@@ -185,7 +248,7 @@ void NeighbourSearch::update(const Particles& p, std::span<const std::uint32_t> 
   std::vector<std::uint32_t> extra_count(rows + 1, 0);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> extra;
   for (std::uint32_t a : added) {
-    scan(ref, a, [&](std::uint32_t j) {
+    scan_any(ref, a, [&](std::uint32_t j) {
       if (j < rows && old_index[j] != kAdded && old_index[j] < old_rows) extra.emplace_back(j, a);
     });
   }
@@ -199,7 +262,7 @@ void NeighbourSearch::update(const Particles& p, std::span<const std::uint32_t> 
   fill_rows(rows, thread_buffers_, offsets, indices, [&](std::size_t i, const auto& push) {
     const std::uint32_t o = old_index[i];
     if (o == kAdded || o >= old_rows) {
-      scan(ref, i, push);
+      scan_any(ref, i, push);
       return;
     }
     for (std::uint32_t k = offsets_[o]; k < offsets_[o + 1]; ++k) {

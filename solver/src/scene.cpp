@@ -145,6 +145,12 @@ Scene make_scene(const Case& c) {
                                  c.fluid.rho0};
     }
   }
+  for (const auto& r : c.refinement) s.finest_level = std::max(s.finest_level, r.level);
+  if (c.initial.flow == InitialFlow::kUniform && s.periodic[0] && s.periodic[1] &&
+      s.body_force.isZero() && c.bodies.empty() && c.walls.empty() && !c.inflow &&
+      c.initial.velocity.norm() > 0) {
+    s.free_stream = c.initial.velocity;
+  }
   // Paper eq. (1): c0 >= 10 max(U_max, sqrt(p_max / rho0)).
   s.c0 = c.fluid.c0.value_or(10.0 * std::max(s.u_max, std::sqrt(s.p_max / c.fluid.rho0)));
   return s;

@@ -29,14 +29,14 @@ Physics physics_of(const Scene& s) {
   p.body_force = s.body_force;
   p.dx = s.dx;
   p.kernel = WendlandC2(s.h);
-  p.levels = LevelKernels(s.h, 0);
+  p.levels = LevelKernels(s.h, s.finest_level);
   return p;
 }
 
 NeighbourSearch neighbours_of(const Scene& s, const Physics& p) {
   return NeighbourSearch(s.grid.min, s.grid.max,
                          Periodicity(s.domain.min, s.domain.max, s.periodic), p.kernel.support,
-                         s.input.scheme.neighbour_skin * s.dx);
+                         s.input.scheme.neighbour_skin * s.dx, s.finest_level);
 }
 
 // Times sit on a grid k * interval; k is kept as an integer so no drift accumulates.
@@ -211,7 +211,9 @@ double Simulation::choose_dt() {
     umax = std::max(umax, u2);
     amax = std::max(amax, a2);
   }
-  last_limits_ = time_step_limits(scene_.input.scheme.cfl, physics_.kernel.h, physics_.c0,
+  // One Δt for all levels: the finest h sets it.
+  last_limits_ = time_step_limits(scene_.input.scheme.cfl,
+                                  physics_.levels.of_level(physics_.levels.finest()).h, physics_.c0,
                                   std::sqrt(umax), scene_.input.fluid.nu, std::sqrt(amax));
   double dt = last_limits_.value();
   if (!modules_.empty()) {
@@ -307,6 +309,7 @@ void Simulation::step() {
     }
   }
   check_blowup();
+  if (scene_.free_stream) track_free_stream();
 }
 
 void Simulation::check_blowup() const {
@@ -347,8 +350,39 @@ void Simulation::check_blowup() const {
       t_, step_, particles_.id[i], r[0], r[1], u[0], u[1], why));
 }
 
+void Simulation::track_free_stream() {
+  const Vec U = *scene_.free_stream;
+  const double dynamic = 0.5 * physics_.rho0 * U.squaredNorm();
+  const double p_ref = scene_.input.initial.background_pressure;
+  const std::size_t n_rows = rows();
+  double du = 0.0, dp = 0.0;
+  for (std::size_t i = 0; i < n_rows; ++i) {
+    if (particles_.kind[i] != Kind::kFluid) continue;
+    du = std::max(du, (particles_.velocity(i) - U).norm());
+    dp = std::max(dp, std::abs(physics_.pressure(particles_.rho[i]) - p_ref));
+  }
+  free_stream_max_[0] = std::max(free_stream_max_[0], du / U.norm());
+  free_stream_max_[1] = std::max(free_stream_max_[1], dp / dynamic);
+}
+
+double Simulation::fluid_mass() const {
+  const std::size_t n_rows = rows();
+  double m = 0.0;
+  for (std::size_t i = 0; i < n_rows; ++i) {
+    if (particles_.kind[i] == Kind::kFluid) m += particles_.m[i];
+  }
+  return m;
+}
+
 std::map<std::string, double> Simulation::exact_errors() const {
   std::map<std::string, double> e;
+  if (scene_.free_stream) {
+    // reference/free_stream.md: maxima over every step of the run, active fluid only.
+    e["velocity_max"] = free_stream_max_[0];
+    e["pressure_max"] = free_stream_max_[1];
+    if (initial_fluid_mass_ > 0) e["mass"] = fluid_mass() / initial_fluid_mass_ - 1.0;
+    return e;
+  }
   if (!scene_.taylor_green) return e;
   const TaylorGreen& tg = *scene_.taylor_green;
   const std::size_t n_rows = rows();
@@ -383,6 +417,10 @@ Sample Simulation::sample() {
   s.diagnostics.dt = last_dt_;
   if (initial_kinetic_energy_ < 0 && step_ == 0)
     initial_kinetic_energy_ = s.diagnostics.kinetic_energy;
+  if (scene_.free_stream && step_ == 0) {
+    initial_fluid_mass_ = fluid_mass();
+    track_free_stream();
+  }
   s.errors = exact_errors();
   StageContext ctx = context(t_, 0);
   for (auto& m : modules_) {
@@ -428,10 +466,32 @@ void Simulation::write_snapshot(Observer& observer) {
   if (!snapshots_) return;
   std::vector<SnapshotField> extra;
   StageContext ctx = context(t_, 0);
+  const Particles* inactive = nullptr;
   for (auto& m : modules_) {
     for (auto& f : m->snapshot_fields(ctx)) extra.push_back(std::move(f));
+    if (const Particles* q = m->inactive_particles()) inactive = q;
   }
-  const auto path = snapshots_->write(index, t_, step_, particles_, physics_, extra);
+  if (!inactive) {
+    const auto path = snapshots_->write(index, t_, step_, particles_, physics_, extra);
+    observer.on_snapshot(SnapshotInfo{index, t_, path});
+    return;
+  }
+  // The inactive particles after the others, with active = 0 (and NaN in the modules' fields).
+  Particles all = particles_;
+  const std::size_t n = all.size();
+  all.resize(n + inactive->size());
+  all.for_each_field([&](const char* name, auto& v) {
+    inactive->for_each_field([&](const char* other, const auto& w) {
+      if constexpr (std::is_same_v<std::decay_t<decltype(v)>, std::decay_t<decltype(w)>>) {
+        if (std::string_view(name) == other) std::copy(w.begin(), w.end(), v.begin() + n);
+      }
+    });
+  });
+  for (auto& f : extra) f.values.resize(all.size(), std::numeric_limits<double>::quiet_NaN());
+  SnapshotField active{"active", std::vector<double>(all.size(), 0.0)};
+  std::fill(active.values.begin(), active.values.begin() + static_cast<std::ptrdiff_t>(n), 1.0);
+  extra.push_back(std::move(active));
+  const auto path = snapshots_->write(index, t_, step_, all, physics_, extra);
   observer.on_snapshot(SnapshotInfo{index, t_, path});
 }
 
@@ -559,6 +619,8 @@ CheckpointData Simulation::checkpoint() const {
   a.put("particle_steps", particle_steps_);
   a.put("wall_s", wall_before_ + wall_this_);
   a.put("initial_kinetic_energy", initial_kinetic_energy_);
+  a.put("initial_fluid_mass", initial_fluid_mass_);
+  a.put("free_stream_max", std::vector<double>(free_stream_max_.begin(), free_stream_max_.end()));
   // The neighbour list as built (its reference positions), so that a restart rebuilds exactly
   // this list and every later rebuild happens at the same step: bit-identical continuation.
   if (!force_rebuild_ && neighbours_.builds() > 0) {
@@ -617,6 +679,8 @@ void Simulation::restore(const CheckpointData& data) {
   wall_before_ = a.scalar("wall_s");
   wall_this_ = 0.0;
   initial_kinetic_energy_ = a.scalar("initial_kinetic_energy");
+  initial_fluid_mass_ = a.scalar("initial_fluid_mass");
+  std::copy_n(a.doubles("free_stream_max").begin(), 2, free_stream_max_.begin());
   times_ = ModuleTimes{};
   {
     const auto& secs = a.doubles("module_seconds");

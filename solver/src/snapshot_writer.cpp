@@ -131,6 +131,7 @@ void SnapshotWriter::write_xdmf() const {
     attribute("id", "Int", 8);
     attribute("kind", "UChar", 1);
     attribute("flags", "UChar", 1);
+    attribute("level", "UChar", 1);
     for (const auto& e : r.extra_fields) attribute(e, "Float", 8);
     x += "   </Grid>\n";
   }

@@ -6,6 +6,7 @@ sph_add_test(solver_unit_tests LABELS unit
     kernel_test.cpp
     neighbour_search_test.cpp
     pair_view_test.cpp
+    refinement_test.cpp
     run_test.cpp
     scheme_test.cpp
     vorticity_test.cpp

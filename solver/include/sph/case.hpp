@@ -163,6 +163,22 @@ struct DampingSpec {
   bool operator==(const DampingSpec&) const = default;
 };
 
+// A refinement region (refinement.hpp): inside it the fluid is resolved at level `level`,
+// Δx_k = dx / 2^k. A box, a circle, or the band within `distance` of a body's surface with a wake
+// `wake` long downstream (along +x), which moves with its body. Level k lies inside level k - 1.
+enum class RegionShape { kBox, kCircle, kBody };
+struct RefinementSpec {
+  int level = 1;
+  RegionShape shape = RegionShape::kBox;
+  Vec min = Vec::Zero(), max = Vec::Zero();  // box
+  Vec centre = Vec::Zero();                  // circle
+  double radius = 0.0;                       // circle
+  std::string body;                          // band: the body's name
+  double distance = 0.0;                     // band: its width from the surface
+  double wake = 0.0;                         // band: the wake's length beyond the body
+  bool operator==(const RefinementSpec&) const = default;
+};
+
 struct Case {
   std::string name;
   // Free text for the reader of the case (what it models, its domain and blockage); not used.
@@ -183,6 +199,7 @@ struct Case {
   std::optional<InflowSpec> inflow;
   std::optional<OutflowSpec> outflow;
   std::optional<DampingSpec> damping;
+  std::vector<RefinementSpec> refinement;
   // The JSON the case was read from (overrides applied), kept for records and restarts.
   nlohmann::json source;
 

@@ -11,4 +11,12 @@ namespace sph {
 // Appends the fluid particles of the scene to `particles` (mass m = ρ Δx^n).
 void add_fluid_lattice(const Scene& scene, const Physics& physics, Particles& particles);
 
+// The case's initial flow at a point (rest, uniform, Taylor–Green), before any module (gravity)
+// changes it.
+struct InitialState {
+  Vec u = Vec::Zero();
+  double rho = 0.0;
+};
+InitialState initial_state(const Scene& scene, const Physics& physics, const Vec& r);
+
 }  // namespace sph

@@ -68,6 +68,9 @@ class Module {
   virtual void add_diagnostics(const StageContext&, std::vector<std::pair<std::string, double>>&) {}
   virtual void add_to_summary(nlohmann::json&) const {}
   virtual std::vector<SnapshotField> snapshot_fields(const StageContext&) { return {}; }
+  // Particles the module keeps outside the computed set (the passive parents of refinement),
+  // written into snapshots after the others with active = 0; nullptr: none.
+  virtual const Particles* inactive_particles() const { return nullptr; }
 
   virtual void save(Archive&) const {}
   virtual void load(const Archive&) {}

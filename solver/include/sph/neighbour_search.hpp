@@ -4,6 +4,11 @@
 // candidates beyond the support. O(N) to build, deterministic order: cells are scanned in a
 // fixed order and each cell lists its particles by increasing index.
 //
+// With refinement levels (smoothing.hpp: h_k = h_0 / 2^k, pair supports by the mean rule) a pair
+// (i, j) is listed when closer than its own support (s_k + s_l)/2 plus the skin, so a fine
+// particle's row is no longer than it needs; the cells are sized for the finest pair, and a
+// particle scans as many rings of them as its coarsest pair needs.
+//
 // A change of the particle set (open boundaries, later splitting and merging) is followed by
 // update() instead of a build: the kept particles keep their rows and reference positions, an
 // added particle takes its present position as its reference, and the list is then the one a
@@ -24,8 +29,9 @@ class NeighbourSearch {
  public:
   // The cells cover [lo, hi]; particles outside it along a non-periodic axis are put in the
   // edge cells. Along a periodic axis the box must hold at least three cells.
+  // `support`: the coarsest level's kernel support; `finest_level` > 0 lists pairs by level.
   NeighbourSearch(const Vec& lo, const Vec& hi, const Periodicity& periodicity, double support,
-                  double skin);
+                  double skin, int finest_level = 0);
 
   // The order that sorts the particles [begin, end) by cell (row-major), as absolute indices;
   // the particles outside the range keep their places.
@@ -72,10 +78,10 @@ class NeighbourSearch {
     std::array<int, kDim> c{};
     for (int d = 0; d < kDim; ++d) c[static_cast<std::size_t>(d)] = cell_coordinate(d, x[d]);
     static_assert(kDim == 2);
-    for (int oy = -1; oy <= 1; ++oy) {
+    for (int oy = -point_rings_; oy <= point_rings_; ++oy) {
       const int cy = neighbour_cell(1, c[1] + oy);
       if (cy < 0) continue;
-      for (int ox = -1; ox <= 1; ++ox) {
+      for (int ox = -point_rings_; ox <= point_rings_; ++ox) {
         const int cx = neighbour_cell(0, c[0] + ox);
         if (cx < 0) continue;
         const std::size_t cell = static_cast<std::size_t>(cy) * cells_[0] + cx;
@@ -93,12 +99,16 @@ class NeighbourSearch {
   // Calls visit(j) for every j != i within radius() of r_i, in the cells' order.
   template <class Visit>
   void scan(const std::array<std::vector<double>, kDim>& r, std::size_t i, Visit&& visit) const;
+  // The same by level: j within the pair's radius of r_i, from the rings i's level needs.
+  template <class Visit>
+  void scan_levels(const std::array<std::vector<double>, kDim>& r, std::size_t i,
+                   Visit&& visit) const;
   // A neighbouring cell coordinate, wrapped along periodic axes; -1 when outside the grid.
   int neighbour_cell(int d, int c) const {
     const int n = cells_[static_cast<std::size_t>(d)];
     if (c >= 0 && c < n) return c;
     if (!periodicity_.periodic(d)) return -1;
-    return c < 0 ? c + n : c - n;
+    return c < 0 ? c + n : c - n;  // rings <= (n - 1)/2 (constructor): one wrap suffices
   }
 
   Vec lo_;
@@ -106,6 +116,12 @@ class NeighbourSearch {
   double support_;
   double skin_;
   double radius_;
+  int finest_ = 0;
+  int point_rings_ = 1;  // the rings within radius_ of a point
+  static constexpr int kLevels = 9;
+  std::array<double, kLevels * kLevels> pair_radius2_{};  // by levels (k, l)
+  std::array<int, kLevels> rings_{};                      // of a level's row
+  const std::uint8_t* level_ = nullptr;                   // the particles' levels at a build
   std::array<int, kDim> cells_{};
   std::array<double, kDim> inv_cell_{};
 

@@ -61,6 +61,10 @@ struct Scene {
   bool hydrostatic = false;
   double fluid_height = 0.0;
   std::optional<StillWater> still_water;  // exact hydrostatic state, where the case is one
+  // A uniform flow U through a fully periodic box with nothing in it: the exact solution is the
+  // flow itself (errors velocity_max, pressure_max, mass; refinement.hpp).
+  std::optional<Vec> free_stream;
+  int finest_level = 0;  // of the refinement regions; 0: one resolution
 };
 
 // Derives the scene from a validated case. Throws CaseError when the case asks for something

@@ -11,6 +11,7 @@
 //   modules.after_step, then the blow-up check
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <filesystem>
 #include <memory>
@@ -110,6 +111,9 @@ class Simulation {
   double choose_dt();
   void check_blowup() const;
   std::map<std::string, double> exact_errors() const;
+  // A free stream's running maxima of |u - U|/U and |p|/(ρ U²/2), after each step.
+  void track_free_stream();
+  double fluid_mass() const;
   double next_event_time() const;
   double sample_time(std::int64_t k) const;
   double snapshot_time(std::int64_t k) const;
@@ -142,6 +146,8 @@ class Simulation {
   double wall_before_ = 0.0;  // wall time of earlier runs of this state (before a restart)
   double wall_this_ = 0.0;
   double initial_kinetic_energy_ = -1.0;
+  double initial_fluid_mass_ = -1.0;
+  std::array<double, 2> free_stream_max_{};
   bool force_rebuild_ = true;
   std::vector<std::int64_t> ids_before_;  // scratch of step(): the ids before the modules ran
   bool in_step_ = false;                  // between the Runge–Kutta stages of a step

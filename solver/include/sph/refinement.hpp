@@ -1,0 +1,110 @@
+// Adaptive particle refinement (Chiron et al. 2018, J. Comput. Phys. 354:552; Barcarolo et al.
+// 2014): nested regions (refinement_region.hpp) where the fluid is resolved at level k,
+// Δx_k = Δx / 2^k, h_k = h_0 / 2^k.
+//
+// Splitting: an active level k - 1 particle whose position enters a level k region becomes
+// passive and spawns 4 children of mass m/4 at ±Δx_{k-1}/4 about it, with values fitted by
+// first-order MLS (mls.hpp) on the active fluid around the parent at h_{k-1}; the fitted
+// velocities are shifted by a common vector so that the children carry the parent's momentum
+// exactly. Merging: a passive parent whose position has left its level k region by more than one
+// level-k kernel support (the buffer) becomes active again once none of its children is itself
+// split: its children are removed, and it takes their total mass, their momentum (mass-weighted
+// mean velocity) and their volume (ρ = Σ m / Σ m/ρ). So the active mass and momentum are
+// conserved by both operations to round-off.
+//
+// Where this departs from Chiron et al.: passive particles take no part in any sum. The active
+// particles of all levels form one partition of the fluid and interact through the pair rule
+// h_ij = (h_i + h_j)/2 (smoothing.hpp), which keeps every pair force antisymmetric; Chiron et
+// al. instead let each level's active particles see their own level's passive particles in a
+// buffer, whose values are interpolated from the other level, which is not conservative. A
+// passive parent is carried by the Shepard-interpolated velocity of the active fluid around it
+// (as in Chiron et al.), so that it sits where its fluid went when it becomes active again.
+//
+// The passive parents live in this module, outside the particles the passes compute; snapshots
+// hold them with active = 0 (inactive_particles()).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "sph/module.hpp"
+#include "sph/refinement_region.hpp"
+
+namespace sph {
+
+class Bodies;
+
+// u and ρ at a point, by first-order MLS over the fluid around it at `kernel`'s h (mls.hpp),
+// Shepard's where the support is too thin for it; found = false where no fluid is in reach.
+struct ActiveFit {
+  Vec u = Vec::Zero();
+  double rho = 0.0;
+  bool found = false;
+};
+ActiveFit interpolate_active(const Particles& particles, const NeighbourSearch& neighbours,
+                             const WendlandC2& kernel, const Vec& at);
+
+class Refinement final : public Module {
+ public:
+  // `bodies`: where the regions' bands find their bodies (nullptr when the case has none).
+  Refinement(const Scene& scene, const Bodies* bodies);
+
+  std::string_view name() const override { return "refinement"; }
+  void initialise(Particles& particles, const Scene& scene, const Physics& physics) override;
+  void after_step(StageContext& ctx) override;
+  void add_diagnostics(const StageContext& ctx,
+                       std::vector<std::pair<std::string, double>>& values) override;
+  void add_to_summary(nlohmann::json& summary) const override;
+  const Particles* inactive_particles() const override;
+  void save(Archive& archive) const override;
+  void load(const Archive& archive) override;
+
+  const RefinementRegions& regions() const { return regions_; }
+  std::size_t passive_count() const { return families_.size(); }
+  std::int64_t splits() const { return splits_; }
+  std::int64_t merges() const { return merges_; }
+  // Active fluid particles per level, coarsest first (as of the last step or sample).
+  const std::vector<std::int64_t>& particles_by_level() const { return by_level_; }
+
+ private:
+  // A split particle: the passive parent and its children's ids (-1 where a child is gone, as
+  // when a body took it at t = 0).
+  struct Family {
+    Vec r = Vec::Zero();
+    Vec u = Vec::Zero();
+    double rho = 0.0;
+    double m = 0.0;
+    std::uint8_t level = 0;  // the parent's; its children are level + 1
+    std::array<std::int64_t, 4> children{-1, -1, -1, -1};
+  };
+
+  // Whether particle i (active, fluid) should split into the next level.
+  bool wants_split(const Particles& p, std::size_t i) const;
+  // Splits the particles `parents` into children with the values `child_u`, `child_rho` (4 per
+  // parent, in order) and merges the families `merging`: the parents and the merged children
+  // are removed, the children and the merged parents appended.
+  void change(Particles& p, const std::vector<std::uint32_t>& parents,
+              const std::vector<Vec>& child_u, const std::vector<double>& child_rho,
+              const std::unordered_set<std::int64_t>& merging);
+  void count_levels(const Particles& p);
+
+  RefinementRegions regions_;
+  int finest_ = 0;
+  double dx_ = 0.0;  // of level 0
+  double support0_ = 0.0;
+  Periodicity periodicity_;
+  std::map<std::int64_t, Family> families_;                   // by the parent's id
+  std::unordered_map<std::int64_t, std::int64_t> parent_of_;  // a child's id -> its parent's
+  std::int64_t splits_ = 0;
+  std::int64_t merges_ = 0;
+  double t_last_ = 0.0;
+  double uniform_equivalent_ = 0.0;  // the fluid's volume / Δx_finest²
+  std::vector<std::int64_t> by_level_;
+  mutable Particles inactive_;  // the passive parents, for snapshots
+};
+
+}  // namespace sph

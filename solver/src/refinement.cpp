@@ -1,0 +1,370 @@
+#include "sph/refinement.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_set>
+
+#include "sph/bodies.hpp"
+#include "sph/initial_particles.hpp"
+#include "sph/mls.hpp"
+#include "sph/pair_view.hpp"
+
+namespace sph {
+namespace {
+
+// det(A / A_00) below which the first-order fit falls back to Shepard's (mls.hpp: 0.077 on a
+// full support, 0.027 on half of one).
+constexpr double kMinDet = 0.01;
+
+bool is_fluid(const Particles& p, std::uint32_t j) {
+  return p.kind[j] == Kind::kFluid;
+}
+
+}  // namespace
+
+ActiveFit interpolate_active(const Particles& p, const NeighbourSearch& nb,
+                             const WendlandC2& kernel, const Vec& at) {
+  MlsMoments moments;
+  MlsField fu, fv, fr;
+  for_each_point_pair(
+      p, nb, kernel, at, [&](std::uint32_t j) { return is_fluid(p, j); },
+      [&](const PointPair& q) {
+        const double w = q.w * p.m[q.j] / p.rho[q.j];
+        moments.add(w, q.xs, q.ys);
+        fu.add(w, q.xs, q.ys, p.u[0][q.j]);
+        fv.add(w, q.xs, q.ys, p.u[1][q.j]);
+        fr.add(w, q.xs, q.ys, p.rho[q.j]);
+      });
+  const MlsSystem system(moments);
+  ActiveFit fit;
+  if (system.well_posed(kMinDet)) {
+    fit = {Vec(system.solve(fu).value, system.solve(fv).value), system.solve(fr).value, true};
+  } else if (system.shepard_sum() > 0) {
+    fit = {Vec(system.shepard(fu), system.shepard(fv)), system.shepard(fr), true};
+  }
+  return fit;
+}
+
+namespace {
+
+// The children's offsets from their parent, in units of the parent's spacing.
+constexpr double kChildOffset[4][2] = {{-0.25, -0.25}, {0.25, -0.25}, {-0.25, 0.25}, {0.25, 0.25}};
+
+Vec child_position(const Particles& p, std::size_t i, int c, const Periodicity& per) {
+  const double spacing = std::sqrt(p.m[i] / p.rho[i]);
+  Vec r = p.position(i) + spacing * Vec(kChildOffset[c][0], kChildOffset[c][1]);
+  for (int d = 0; d < kDim; ++d) r[d] = per.wrap(d, r[d]);
+  return r;
+}
+
+}  // namespace
+
+Refinement::Refinement(const Scene& scene, const Bodies* bodies)
+    : finest_(scene.finest_level),
+      dx_(scene.dx),
+      periodicity_(scene.domain.min, scene.domain.max, scene.periodic) {
+  std::vector<std::shared_ptr<const BodyGeometry>> of_specs;
+  for (const RefinementSpec& r : scene.input.refinement) {
+    std::shared_ptr<const BodyGeometry> body;
+    if (r.shape == RegionShape::kBody) {
+      for (std::size_t b = 0; bodies && b < bodies->count(); ++b) {
+        if (bodies->spec(b).name == r.body) body = bodies->shared_geometry(b);
+      }
+    }
+    of_specs.push_back(std::move(body));
+  }
+  regions_ = RefinementRegions(scene.input.refinement, of_specs);
+  by_level_.assign(static_cast<std::size_t>(finest_) + 1, 0);
+}
+
+bool Refinement::wants_split(const Particles& p, std::size_t i) const {
+  const int level = p.level[i];
+  return p.kind[i] == Kind::kFluid && level < finest_ &&
+         regions_.distance(level + 1, p.position(i)) < 0;
+}
+
+void Refinement::initialise(Particles& particles, const Scene& scene, const Physics& physics) {
+  support0_ = physics.levels.of_level(0).support;
+  // Level by level: the lattice of level k - 1 inside the level k regions is split, the children
+  // taking the initial flow at their own positions.
+  for (int k = 1; k <= finest_; ++k) {
+    std::vector<std::uint32_t> parents;
+    std::vector<Vec> child_u;
+    std::vector<double> child_rho;
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+      if (particles.level[i] != k - 1 || !wants_split(particles, i)) continue;
+      parents.push_back(static_cast<std::uint32_t>(i));
+      const InitialState at_parent = initial_state(scene, physics, particles.position(i));
+      for (int c = 0; c < 4; ++c) {
+        const InitialState s =
+            initial_state(scene, physics, child_position(particles, i, c, periodicity_));
+        child_u.push_back(particles.velocity(i) + (s.u - at_parent.u));
+        child_rho.push_back(particles.rho[i] + (s.rho - at_parent.rho));
+      }
+    }
+    change(particles, parents, child_u, child_rho, {});
+  }
+  splits_ = 0;  // count the splits of the run, not of the initial lattice
+  t_last_ = 0.0;
+  count_levels(particles);
+}
+
+void Refinement::change(Particles& p, const std::vector<std::uint32_t>& parents,
+                        const std::vector<Vec>& child_u, const std::vector<double>& child_rho,
+                        const std::unordered_set<std::int64_t>& merging) {
+  if (parents.empty() && merging.empty()) return;
+  std::vector<std::uint8_t> keep(p.size(), 1);
+  // The merging families' children go; their sums make the parents.
+  struct Sums {
+    double m = 0, volume = 0;
+    Vec momentum = Vec::Zero();
+  };
+  std::map<std::int64_t, Sums> sums;
+  if (!merging.empty()) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.kind[i] != Kind::kFluid) continue;
+      const auto up = parent_of_.find(p.id[i]);
+      if (up == parent_of_.end() || !merging.count(up->second)) continue;
+      Sums& s = sums[up->second];
+      s.m += p.m[i];
+      s.volume += p.m[i] / p.rho[i];
+      s.momentum += p.m[i] * p.velocity(i);
+      keep[i] = 0;
+    }
+  }
+  // The splitting particles become passive families.
+  std::vector<std::array<Vec, 4>> positions(parents.size());
+  std::vector<std::int64_t> parent_ids(parents.size());
+  for (std::size_t s = 0; s < parents.size(); ++s) {
+    const std::uint32_t i = parents[s];
+    keep[i] = 0;
+    Family f;
+    f.r = p.position(i);
+    f.u = p.velocity(i);
+    f.rho = p.rho[i];
+    f.m = p.m[i];
+    f.level = p.level[i];
+    for (int c = 0; c < 4; ++c) positions[s][c] = child_position(p, i, c, periodicity_);
+    parent_ids[s] = p.id[i];
+    families_[p.id[i]] = f;
+  }
+  p.compact(keep);
+  for (std::size_t s = 0; s < parents.size(); ++s) {
+    Family& f = families_[parent_ids[s]];
+    for (int c = 0; c < 4; ++c) {
+      const std::size_t k = 4 * s + static_cast<std::size_t>(c);
+      const std::size_t j =
+          p.add(positions[s][c], child_u[k], child_rho[k], 0.25 * f.m, Kind::kFluid);
+      p.level[j] = static_cast<std::uint8_t>(f.level + 1);
+      f.children[static_cast<std::size_t>(c)] = p.id[j];
+      parent_of_[p.id[j]] = parent_ids[s];
+    }
+  }
+  splits_ += static_cast<std::int64_t>(parents.size());
+  // The merged parents come back (with fresh ids: an id is never reused).
+  for (const auto& [id, s] : sums) {
+    const Family& f = families_.at(id);
+    const std::size_t j = p.add(f.r, s.momentum / s.m, s.m / s.volume, s.m, Kind::kFluid);
+    p.level[j] = f.level;
+    for (const std::int64_t c : f.children) parent_of_.erase(c);
+    const auto up = parent_of_.find(id);
+    if (up != parent_of_.end()) {  // itself a child: its parent's record follows it
+      for (auto& c : families_.at(up->second).children) {
+        if (c == id) c = p.id[j];
+      }
+      parent_of_[p.id[j]] = up->second;
+      parent_of_.erase(up);
+    }
+    families_.erase(id);
+    ++merges_;
+  }
+}
+
+void Refinement::after_step(StageContext& ctx) {
+  Particles& p = ctx.particles;
+  const NeighbourSearch& nb = ctx.neighbours;
+  const double dt = ctx.t - t_last_;
+  t_last_ = ctx.t;
+
+  // 1. The passive parents follow the active fluid around them (Shepard, at their own h).
+  std::vector<Family*> family;
+  family.reserve(families_.size());
+  for (auto& [id, f] : families_) family.push_back(&f);
+  const auto n_families = static_cast<std::ptrdiff_t>(family.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t k = 0; k < n_families; ++k) {
+    Family& f = *family[static_cast<std::size_t>(k)];
+    const WendlandC2& kernel = ctx.physics.levels.of_level(f.level);
+    double sw = 0.0;
+    Vec su = Vec::Zero();
+    for_each_point_pair(
+        p, nb, kernel, f.r, [&](std::uint32_t j) { return is_fluid(p, j); },
+        [&](const PointPair& q) {
+          const double w = q.w * p.m[q.j] / p.rho[q.j];
+          sw += w;
+          su += w * p.velocity(q.j);
+        });
+    if (sw > 0) f.u = su / sw;
+    f.r += dt * f.u;
+    for (int d = 0; d < kDim; ++d) f.r[d] = periodicity_.wrap(d, f.r[d]);
+  }
+
+  // 2. Parents out of their region and its buffer merge, once none of their children is split.
+  std::unordered_set<std::int64_t> merging;
+  for (const auto& [id, f] : families_) {
+    const int k = f.level + 1;
+    const double buffer = support0_ / static_cast<double>(1 << k);
+    if (regions_.distance(k, f.r) <= buffer) continue;
+    const bool children_active = std::none_of(f.children.begin(), f.children.end(), [&](auto c) {
+      return c >= 0 && families_.count(c) > 0;
+    });
+    if (children_active) merging.insert(id);
+  }
+
+  // 3. Active particles entering a finer region split; values fitted before the set changes.
+  std::vector<std::uint32_t> parents;
+  for (std::size_t i = 0; i < ctx.rows; ++i) {
+    if (!wants_split(p, i)) continue;
+    const auto up = parent_of_.find(p.id[i]);
+    if (up != parent_of_.end() && merging.count(up->second)) continue;  // it is being merged
+    parents.push_back(static_cast<std::uint32_t>(i));
+  }
+  std::vector<Vec> child_u(4 * parents.size());
+  std::vector<double> child_rho(4 * parents.size());
+  const auto n_parents = static_cast<std::ptrdiff_t>(parents.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t s = 0; s < n_parents; ++s) {
+    const std::uint32_t i = parents[static_cast<std::size_t>(s)];
+    const WendlandC2& kernel = ctx.physics.levels.of_level(p.level[i]);
+    Vec mean = Vec::Zero();
+    for (int c = 0; c < 4; ++c) {
+      const std::size_t k = 4 * static_cast<std::size_t>(s) + static_cast<std::size_t>(c);
+      const ActiveFit fit =
+          interpolate_active(p, nb, kernel, child_position(p, i, c, periodicity_));
+      child_u[k] = fit.found ? fit.u : p.velocity(i);
+      child_rho[k] = fit.found ? fit.rho : p.rho[i];
+      mean += 0.25 * child_u[k];
+    }
+    // The children carry the parent's momentum: Σ (m/4) u_c = m u_i.
+    for (int c = 0; c < 4; ++c) {
+      child_u[4 * static_cast<std::size_t>(s) + static_cast<std::size_t>(c)] +=
+          p.velocity(i) - mean;
+    }
+  }
+
+  // 4. The set changes: children out, parents back, splitting particles into children.
+  change(p, parents, child_u, child_rho, merging);
+  count_levels(p);
+}
+
+void Refinement::count_levels(const Particles& p) {
+  by_level_.assign(static_cast<std::size_t>(finest_) + 1, 0);
+  double volume = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != Kind::kFluid) continue;
+    ++by_level_[p.level[i]];
+    volume += p.m[i] / p.rho[i];
+  }
+  const double finest_dx = dx_ / static_cast<double>(1 << finest_);
+  uniform_equivalent_ = volume / (finest_dx * finest_dx);
+}
+
+void Refinement::add_diagnostics(const StageContext& ctx,
+                                 std::vector<std::pair<std::string, double>>& values) {
+  count_levels(ctx.particles);
+  for (std::size_t k = 0; k < by_level_.size(); ++k) {
+    values.emplace_back(fmt::format("particles_level_{}", k), static_cast<double>(by_level_[k]));
+  }
+  values.emplace_back("passive_particles", static_cast<double>(families_.size()));
+  values.emplace_back("splits", static_cast<double>(splits_));
+  values.emplace_back("merges", static_cast<double>(merges_));
+}
+
+void Refinement::add_to_summary(nlohmann::json& summary) const {
+  std::int64_t active = 0;
+  for (const auto n : by_level_) active += n;
+  const auto equivalent = static_cast<std::int64_t>(std::llround(uniform_equivalent_));
+  summary["particles_by_level"] = by_level_;
+  summary["uniform_equivalent_particles"] = equivalent;
+  summary["refinement"] = {
+      {"levels", finest_ + 1},
+      {"passive_particles", families_.size()},
+      {"splits", splits_},
+      {"merges", merges_},
+      {"saving", active > 0 ? static_cast<double>(equivalent) / static_cast<double>(active) : 0.0},
+  };
+}
+
+const Particles* Refinement::inactive_particles() const {
+  inactive_.resize(0);
+  inactive_.next_id = 0;
+  for (const auto& [id, f] : families_) {
+    const std::size_t i = inactive_.add(f.r, f.u, f.rho, f.m, Kind::kFluid);
+    inactive_.id[i] = id;
+    inactive_.level[i] = f.level;
+  }
+  return &inactive_;
+}
+
+void Refinement::save(Archive& a) const {
+  std::vector<std::int64_t> ids, levels, children;
+  std::vector<double> x, y, u, v, rho, m;
+  for (const auto& [id, f] : families_) {
+    ids.push_back(id);
+    levels.push_back(f.level);
+    children.insert(children.end(), f.children.begin(), f.children.end());
+    x.push_back(f.r[0]);
+    y.push_back(f.r[1]);
+    u.push_back(f.u[0]);
+    v.push_back(f.u[1]);
+    rho.push_back(f.rho);
+    m.push_back(f.m);
+  }
+  a.put("family_id", ids);
+  a.put("family_level", levels);
+  a.put("family_children", children);
+  a.put("family_x", x);
+  a.put("family_y", y);
+  a.put("family_u", u);
+  a.put("family_v", v);
+  a.put("family_rho", rho);
+  a.put("family_m", m);
+  a.put("splits", splits_);
+  a.put("merges", merges_);
+  a.put("t_last", t_last_);
+}
+
+void Refinement::load(const Archive& a) {
+  families_.clear();
+  parent_of_.clear();
+  const auto& ids = a.integers("family_id");
+  const auto& levels = a.integers("family_level");
+  const auto& children = a.integers("family_children");
+  const auto& x = a.doubles("family_x");
+  const auto& y = a.doubles("family_y");
+  const auto& u = a.doubles("family_u");
+  const auto& v = a.doubles("family_v");
+  const auto& rho = a.doubles("family_rho");
+  const auto& m = a.doubles("family_m");
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    Family f;
+    f.r = Vec(x[k], y[k]);
+    f.u = Vec(u[k], v[k]);
+    f.rho = rho[k];
+    f.m = m[k];
+    f.level = static_cast<std::uint8_t>(levels[k]);
+    for (std::size_t c = 0; c < 4; ++c) {
+      f.children[c] = children[4 * k + c];
+      if (f.children[c] >= 0) parent_of_[f.children[c]] = ids[k];
+    }
+    families_[ids[k]] = f;
+  }
+  splits_ = a.integer("splits");
+  merges_ = a.integer("merges");
+  t_last_ = a.scalar("t_last");
+}
+
+}  // namespace sph

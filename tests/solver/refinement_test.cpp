@@ -1,0 +1,334 @@
+// Adaptive particle refinement (refinement.hpp): the regions' validation, splitting and merging
+// that conserve mass and momentum, a round trip through two levels in a uniform flow, MLS across
+// a level interface, the neighbour list by level, and a bit-identical restart of a refined run.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <random>
+#include <set>
+
+#include "sph/case.hpp"
+#include "sph/case_error.hpp"
+#include "sph/checkpoint.hpp"
+#include "sph/refinement.hpp"
+#include "sph/scene.hpp"
+#include "sph/simulation.hpp"
+#include "test_cases.hpp"
+
+namespace sph {
+namespace {
+
+namespace fs = std::filesystem;
+
+Simulation make(const nlohmann::json& j, int threads = 1) {
+  RunOptions o;
+  o.threads = threads;
+  return assemble(make_scene(Case::from_json(j)), o);
+}
+
+// Uniform flow U = (1, 0) through a periodic 4 x 2 box with two nested circles about (2, 1).
+nlohmann::json free_stream_case(double dx, double end_time) {
+  nlohmann::json c = test::taylor_green_case(dx, end_time);
+  c["name"] = "free_stream_test";
+  c["domain"] = {{"min", {0.0, 0.0}}, {"max", {4.0, 2.0}}, {"periodic", {true, true}}};
+  c["initial"] = {{"flow", "uniform"}, {"velocity", {1.0, 0.0}}};
+  c["refinement"] = {
+      {{"level", 1}, {"circle", {{"centre", {2.0, 1.0}}, {"radius", 0.6}}}},
+      {{"level", 2}, {"circle", {{"centre", {2.0, 1.0}}, {"radius", 0.3}}}},
+  };
+  return c;
+}
+
+// A Taylor–Green vortex with a circle of level 1 off the cells' symmetry lines, so that the
+// particles cross its edge both ways.
+nlohmann::json vortex_patch_case(double dx, double end_time) {
+  nlohmann::json c = test::taylor_green_case(dx, end_time);
+  c["name"] = "vortex_patch_test";
+  c["refinement"] = {{{"level", 1}, {"circle", {{"centre", {0.4, 0.35}}, {"radius", 0.2}}}}};
+  return c;
+}
+
+const Refinement& refinement_of(const Simulation& sim) {
+  return dynamic_cast<const Refinement&>(*sim.find_module("refinement"));
+}
+
+Vec momentum(const Particles& p) {
+  Vec m = Vec::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] == Kind::kFluid) m += p.m[i] * p.velocity(i);
+  }
+  return m;
+}
+double mass(const Particles& p) {
+  double m = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] == Kind::kFluid) m += p.m[i];
+  }
+  return m;
+}
+
+std::string error_path(nlohmann::json c) {
+  try {
+    (void)Case::from_json(c);
+  } catch (const CaseError& e) {
+    return e.path();
+  }
+  return "(accepted)";
+}
+
+TEST(Refinement, BadRegionsAreRejectedWithTheirJsonPointer) {
+  const nlohmann::json good = free_stream_case(0.1, 1.0);
+  EXPECT_EQ(error_path(good), "(accepted)");
+  struct Row {
+    const char* what;
+    nlohmann::json region;  // replaces /refinement/1
+    const char* path;
+  };
+  const Row rows[] = {
+      {"not nested",
+       {{"level", 2}, {"circle", {{"centre", {2.0, 1.0}}, {"radius", 0.7}}}},
+       "/refinement/1"},
+      {"level over 8",
+       {{"level", 9}, {"circle", {{"centre", {2.0, 1.0}}, {"radius", 0.1}}}},
+       "/refinement/1/level"},
+      {"level 0",
+       {{"level", 0}, {"circle", {{"centre", {2.0, 1.0}}, {"radius", 0.1}}}},
+       "/refinement/1/level"},
+      {"empty circle",
+       {{"level", 2}, {"circle", {{"centre", {2.0, 1.0}}, {"radius", 0.0}}}},
+       "/refinement/1/circle/radius"},
+      {"empty box",
+       {{"level", 2}, {"box", {{"min", {2.0, 1.0}}, {"max", {2.0, 1.2}}}}},
+       "/refinement/1/box"},
+      {"unknown body",
+       {{"level", 2}, {"body", "cylinder"}, {"distance", 0.1}},
+       "/refinement/1/body"},
+      {"two shapes",
+       {{"level", 2},
+        {"circle", {{"centre", {2.0, 1.0}}, {"radius", 0.1}}},
+        {"box", {{"min", {1.9, 0.9}}, {"max", {2.1, 1.1}}}}},
+       "/refinement/1"},
+      {"unknown key",
+       {{"level", 2}, {"circle", {{"centre", {2.0, 1.0}}, {"radius", 0.1}}}, {"lvl", 2}},
+       "/refinement/1/lvl"},
+      {"level 3 without level 2",
+       {{"level", 3}, {"circle", {{"centre", {2.0, 1.0}}, {"radius", 0.1}}}},
+       "/refinement/1"},
+  };
+  for (const Row& row : rows) {
+    nlohmann::json c = good;
+    c["refinement"][1] = row.region;
+    EXPECT_EQ(error_path(c), row.path) << row.what;
+  }
+  nlohmann::json band = good;
+  band["refinement"][1] = {{"level", 2}, {"body", "disc"}, {"distance", -0.1}};
+  band["bodies"] = {
+      {{"name", "disc"}, {"shape", "circle"}, {"centre", {2.0, 1.0}}, {"radius", 0.1}}};
+  band["domain"]["periodic"] = {false, false};
+  band["initial"] = {{"flow", "rest"}};
+  band["walls"] = nlohmann::json::array();
+  EXPECT_EQ(error_path(band), "/refinement/1/distance");
+}
+
+TEST(Refinement, TheInitialLatticeIsSplitInsideEachLevel) {
+  const Simulation sim = make(free_stream_case(0.1, 1.0));
+  const Particles& p = sim.particles();
+  const RefinementRegions& regions = refinement_of(sim).regions();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const int level = p.level[i];
+    if (level < 2) {
+      // A particle of level k is not inside a level k + 1 region...
+      EXPECT_GE(regions.distance(level + 1, p.position(i)), 0.0) << i;
+    }
+    // ...and its mass is the coarse mass / 4^k.
+    EXPECT_DOUBLE_EQ(p.m[i], 0.01 / std::pow(4.0, level)) << i;
+  }
+  const auto& by_level = refinement_of(sim).particles_by_level();
+  ASSERT_EQ(by_level.size(), 3u);
+  EXPECT_GT(by_level[1], 0);
+  EXPECT_GT(by_level[2], 0);
+  EXPECT_NEAR(mass(p), 8.0, 1e-12);
+}
+
+TEST(Refinement, SplittingAndMergingConserveMassAndMomentum) {
+  // Without TIC every pair force of the scheme is antisymmetric (with TIC, F_ij = p_j + s_i p_i
+  // is not), so what is left of a momentum drift would come from splitting and merging.
+  nlohmann::json c = vortex_patch_case(0.04, 1.0);
+  c["scheme"]["tic"] = false;
+  Simulation sim = make(c);
+  const double m0 = mass(sim.particles());
+  // (Not zero: the initial lattice's children take the vortex's own velocity at their sites.)
+  const Vec p0 = momentum(sim.particles());
+  // The vortex's momentum is zero; its scale is Σ m |u|.
+  double scale = 0;
+  for (std::size_t i = 0; i < sim.particles().size(); ++i) {
+    scale += sim.particles().m[i] * sim.particles().velocity(i).norm();
+  }
+  for (int s = 0; s < 120; ++s) {
+    sim.step();
+    EXPECT_NEAR(mass(sim.particles()) / m0 - 1.0, 0.0, 1e-13) << "step " << s;
+  }
+  const Refinement& r = refinement_of(sim);
+  EXPECT_GT(r.splits(), 20);
+  EXPECT_GT(r.merges(), 20);
+  EXPECT_LT((momentum(sim.particles()) - p0).norm(), 1e-14 * scale);
+}
+
+TEST(Refinement, AUniformFlowComesBackToItsLatticeAfterAPeriod) {
+  // Every particle crosses both levels once (split twice, merged twice) in one period, t = 4.
+  // Without shifting: at a level interface the kernel sum Σ V_j ∇W_ij is not zero (h changes),
+  // so the shifting moves the lattice there, and no particle would come back to its site.
+  nlohmann::json c = free_stream_case(0.1, 4.0);
+  c["scheme"]["shifting"] = false;
+  Simulation sim = make(c);
+  const Particles start = sim.particles();
+  RunControl control;
+  Observer quiet;
+  sim.run(quiet, control);
+  const Particles& end = sim.particles();
+  EXPECT_GT(refinement_of(sim).splits(), 300);
+  EXPECT_GT(refinement_of(sim).merges(), 300);
+  // Every particle sits on a site of the initial lattice of its level, or on a child site of
+  // one of the level above: the merged parents came back where their fluid went. (Not the same
+  // set: those still within the buffer downstream of a region have not merged yet.)
+  const auto key = [](int level, const Vec& r) {
+    return std::make_tuple(level, std::lround(r[0] * 1e6), std::lround(r[1] * 1e6));
+  };
+  std::set<std::tuple<int, long, long>> sites;
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    const Vec r = start.position(i);
+    sites.insert(key(start.level[i], r));
+    const double s = std::sqrt(start.m[i] / start.rho[i]);
+    for (const double ox : {-0.25, 0.25}) {
+      for (const double oy : {-0.25, 0.25}) {
+        Vec site = r + s * Vec(ox, oy);
+        site[0] = site[0] < 0 ? site[0] + 4 : (site[0] >= 4 ? site[0] - 4 : site[0]);
+        sites.insert(key(start.level[i] + 1, site));
+      }
+    }
+  }
+  std::size_t off_lattice = 0;
+  for (std::size_t i = 0; i < end.size(); ++i) {
+    off_lattice += sites.count(key(end.level[i], end.position(i))) == 0;
+  }
+  EXPECT_EQ(off_lattice, 0u);
+  EXPECT_NEAR(mass(end), mass(start), 1e-12);
+  const nlohmann::json s = sim.summary();
+  EXPECT_LT(s["errors"]["velocity_max"].get<double>(), 1e-9);
+  EXPECT_LT(s["errors"]["pressure_max"].get<double>(), 1e-9);
+  EXPECT_LT(std::abs(s["errors"]["mass"].get<double>()), 1e-12);
+}
+
+TEST(Refinement, MlsAcrossALevelInterfaceReproducesALinearField) {
+  Simulation sim = make(free_stream_case(0.1, 1.0));
+  Particles& p = sim.particles();
+  const auto field = [](const Vec& x) {
+    return Vec(0.3 + 0.7 * x[0] - 0.2 * x[1], -0.1 + 0.5 * x[1]);
+  };
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec u = field(p.position(i));
+    p.u[0][i] = u[0];
+    p.u[1][i] = u[1];
+    p.rho[i] = 1.0 + 0.01 * p.r[0][i];
+  }
+  (void)sim.sample();  // builds the neighbour list
+  const WendlandC2& kernel = sim.physics().levels.of_level(0);
+  int points = 0;
+  for (double x = 1.2; x <= 2.0; x += 0.037) {  // across both interfaces, at y = 1.01
+    const Vec at(x, 1.01);
+    const ActiveFit fit = interpolate_active(p, sim.neighbours(), kernel, at);
+    ASSERT_TRUE(fit.found);
+    EXPECT_NEAR(fit.u[0], field(at)[0], 1e-10) << x;
+    EXPECT_NEAR(fit.u[1], field(at)[1], 1e-10) << x;
+    EXPECT_NEAR(fit.rho, 1.0 + 0.01 * x, 1e-10) << x;
+    ++points;
+  }
+  EXPECT_GT(points, 20);
+}
+
+TEST(Refinement, TheNeighbourListByLevelHoldsEveryPairWithinItsSupport) {
+  // Random particles of three levels; the list (build, then updates after insertions and
+  // removals) against brute force: each pair within (s_k + s_l)/2 + skin, no other.
+  const double support = 0.2, skin = 0.02;
+  const Vec lo(0, 0), hi(2, 2);
+  const Periodicity per(lo, hi, {true, false});
+  NeighbourSearch search(lo, hi, per, support, skin, 2);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 2.0);
+  Particles p;
+  for (int k = 0; k < 600; ++k) {
+    const std::size_t i = p.add(Vec(u(rng), u(rng)), Vec::Zero(), 1.0, 1.0, Kind::kFluid);
+    p.level[i] = static_cast<std::uint8_t>(k % 3);
+  }
+  const auto check = [&]() {
+    const std::size_t n = p.size();
+    std::size_t expected = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      std::set<std::uint32_t> row(search.neighbours(i).begin(), search.neighbours(i).end());
+      EXPECT_EQ(row.size(), search.neighbours(i).size()) << "duplicates in row " << i;
+      for (std::size_t j = 0; j < n; ++j) {
+        if (j == i) continue;
+        const double dx =
+            per.delta(0, search.built_positions()[0][j] - search.built_positions()[0][i]);
+        const double dy = search.built_positions()[1][j] - search.built_positions()[1][i];
+        const double radius =
+            0.5 * (support / (1 << p.level[i]) + support / (1 << p.level[j])) + skin;
+        const bool within = dx * dx + dy * dy < radius * radius;
+        expected += within;
+        EXPECT_EQ(row.count(static_cast<std::uint32_t>(j)) == 1, within) << i << " " << j;
+      }
+    }
+    EXPECT_EQ(search.indices().size(), expected);
+  };
+  search.build(p, p.size());
+  check();
+  // Remove every fifth particle, add 100 of random levels.
+  std::vector<std::uint8_t> keep(p.size(), 1);
+  for (std::size_t i = 0; i < keep.size(); i += 5) keep[i] = 0;
+  std::vector<std::uint32_t> old_index;
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    if (keep[i]) old_index.push_back(static_cast<std::uint32_t>(i));
+  }
+  p.compact(keep);
+  for (int k = 0; k < 100; ++k) {
+    const std::size_t i = p.add(Vec(u(rng), u(rng)), Vec::Zero(), 1.0, 1.0, Kind::kFluid);
+    p.level[i] = static_cast<std::uint8_t>(k % 3);
+    old_index.push_back(NeighbourSearch::kAdded);
+  }
+  search.update(p, old_index, p.size());
+  check();
+}
+
+TEST(Refinement, ARestartOfARefinedRunContinuesBitIdentically) {
+  const fs::path out = test::fresh_dir("restart_refined");
+  fs::create_directories(out);
+  const nlohmann::json j = vortex_patch_case(0.05, 1.0);
+  Simulation uninterrupted = make(j);
+  for (int s = 0; s < 40; ++s) uninterrupted.step();
+  ASSERT_GT(refinement_of(uninterrupted).splits(), 0);
+  uninterrupted.write_checkpoint(out / "checkpoint.h5");
+  for (int s = 0; s < 40; ++s) uninterrupted.step();
+
+  RunOptions o;
+  o.threads = 2;
+  Simulation resumed = restart(out / "checkpoint.h5", o);
+  for (int s = 0; s < 40; ++s) resumed.step();
+  EXPECT_EQ(resumed.time(), uninterrupted.time());
+  const Particles& a = resumed.particles();
+  const Particles& b = uninterrupted.particles();
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.r, b.r);
+  EXPECT_EQ(a.u, b.u);
+  EXPECT_EQ(a.rho, b.rho);
+  EXPECT_EQ(a.m, b.m);
+  EXPECT_EQ(a.id, b.id);
+  EXPECT_EQ(a.level, b.level);
+  EXPECT_EQ(refinement_of(resumed).merges(), refinement_of(uninterrupted).merges());
+  EXPECT_EQ(refinement_of(resumed).passive_count(), refinement_of(uninterrupted).passive_count());
+  fs::remove_all(out);
+}
+
+}  // namespace
+}  // namespace sph

@@ -27,3 +27,8 @@ target_link_libraries(bench-cylinder PRIVATE sph_solver sph_bench sph_warnings C
 # measure over time and pictures coloured by vorticity.
 add_executable(bench-naca-tic naca_tic_bench.cpp)
 target_link_libraries(bench-naca-tic PRIVATE sph_solver sph_bench sph_warnings CLI11::CLI11)
+
+# Adaptive particle refinement: the free stream through a two-level circle, and the Taylor–Green
+# vortex with a refined patch against the uniform coarse and fine runs.
+add_executable(bench-refinement refinement_bench.cpp)
+target_link_libraries(bench-refinement PRIVATE sph_solver sph_bench sph_warnings CLI11::CLI11)

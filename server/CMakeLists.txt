@@ -19,6 +19,7 @@ add_custom_command(
 
 add_library(sph_server
   src/admission.cpp
+  src/command.cpp
   src/config.cpp
   src/data_dir.cpp
   src/event_hub.cpp
@@ -33,9 +34,11 @@ add_library(sph_server
   src/scheduler.cpp
   src/server.cpp
   src/session.cpp
+  src/slurm_executor.cpp
   src/sqlite.cpp
   src/store.cpp
   src/tls.cpp
+  src/worker_lines.cpp
   src/ws_session.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp
 )

@@ -2,7 +2,9 @@
 // (protocol/README.md).
 //   sphd --listen HOST:PORT --data DIR [--workers N] [--checkpoint-interval SECONDS]
 //        [--log-level L] [--token-file FILE] [--threads N] [--http HOST:PORT] [--tls]
-//        [--tls-cert F --tls-key F] [--insecure-listen] [--config FILE] [--version] [...]
+//        [--tls-cert F --tls-key F] [--insecure-listen] [--config FILE] [--version]
+//        [--executor local|slurm [--slurm-partition P] [--slurm-account A] [--slurm-extra ARGS]]
+//        [...]
 // Exit status: 0 after a clean stop (SIGTERM, SIGINT), 1 on a runtime error, 2 on a bad command
 // line.
 #include <fmt/format.h>
@@ -124,6 +126,18 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--worker", worker, "The sph-worker program (default: beside sphd)")
       ->check(CLI::ExistingFile);
+  app.add_option("--executor", config.executor,
+                 "Where jobs run: local (child processes) or slurm (batch jobs; the job folders "
+                 "must be on a file system the compute nodes share)")
+      ->check(CLI::IsMember({"local", "slurm"}))
+      ->capture_default_str();
+  app.add_option("--slurm-partition", config.slurm_partition, "sbatch --partition (slurm)");
+  app.add_option("--slurm-account", config.slurm_account, "sbatch --account (slurm)");
+  app.add_option("--slurm-extra", config.slurm_extra,
+                 "More sbatch arguments, separated by spaces (slurm), e.g. \"--qos=long\"");
+  app.add_option("--slurm-jobs", config.slurm_jobs, "Batch jobs in Slurm at once (slurm)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

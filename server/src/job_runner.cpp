@@ -139,8 +139,8 @@ void run_job(const JobEnvironment& env, const JobRecord& job, sph::RunControl& c
         finish(env, job.id, {JobState::kSucceeded, a.t, std::nullopt, a.summary, a.progress},
                control);
         return;
-      case Attempt::End::kCancelled:
-        finish(env, job.id, {JobState::kCancelled, a.t, std::nullopt, std::nullopt, std::nullopt},
+      case Attempt::End::kCancelled:  // an error says who cancelled it, when not job.cancel
+        finish(env, job.id, {JobState::kCancelled, a.t, a.error, std::nullopt, std::nullopt},
                control);
         return;
       case Attempt::End::kSuspended:

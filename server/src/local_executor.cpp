@@ -22,6 +22,7 @@
 #include "sph/protocol/jsonrpc.hpp"
 #include "sph/protocol/methods.hpp"
 #include "sph/server/job_id.hpp"
+#include "sph/server/worker_lines.hpp"
 #include "sph/server/worker_protocol.hpp"
 
 extern char** environ;
@@ -33,7 +34,6 @@ using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
 constexpr std::size_t kStderrLines = 12;
-constexpr std::size_t kMaxLineBytes = std::size_t{64} << 20;
 
 class Fd {
  public:
@@ -83,34 +83,6 @@ std::string describe_status(int status) {
 std::string mib(std::uint64_t bytes) {
   return fmt::format("{} MiB", bytes >> 20);
 }
-
-// Lines as they come from a pipe; a partial last line waits for the rest.
-class LineReader {
- public:
-  // False at end of file (or a read error).
-  template <typename F>
-  bool read(int fd, F&& on_line) {
-    char buf[64 * 1024];
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n < 0 && (errno == EINTR || errno == EAGAIN)) return true;
-    if (n <= 0) {
-      if (!pending_.empty()) on_line(pending_);
-      pending_.clear();
-      return false;
-    }
-    pending_.append(buf, static_cast<std::size_t>(n));
-    std::size_t start = 0;
-    for (std::size_t nl; (nl = pending_.find('\n', start)) != std::string::npos; start = nl + 1) {
-      on_line(std::string_view(pending_).substr(start, nl - start));
-    }
-    pending_.erase(0, start);
-    if (pending_.size() > kMaxLineBytes) pending_.clear();
-    return true;
-  }
-
- private:
-  std::string pending_;
-};
 
 }  // namespace
 
@@ -201,49 +173,10 @@ Attempt LocalExecutor::run(const JobRecord& job, const std::filesystem::path& di
   const auto started = Clock::now();
   std::optional<Clock::time_point> term_sent;
   bool killed = false, cancelled = false, timed_out = false;
-  std::optional<std::string> store_error;
-  std::optional<json> finished, failed;
+  WorkerLines lines(name, events, log_, a.t);
+  const auto on_stdout = [&](std::string_view line) { lines.line(line); };
   std::deque<std::string> tail;
 
-  const auto on_stdout = [&](std::string_view line) {
-    if (line.empty() || store_error) return;
-    try {
-      const auto msg = protocol::decode_incoming(line, 512);
-      const auto* n = std::get_if<protocol::Notification>(&msg);
-      if (n == nullptr) return;
-      const json& p = n->params;
-      if (n->method == protocol::method::kJobEvent) {
-        const auto e = protocol::JobEvent::from_json(p);
-        if (const auto* s = std::get_if<protocol::SampleEvent>(&e.body)) {
-          a.t = std::max(a.t, e.t);
-          events.on_sample(e.t, *s);
-        } else if (const auto* pr = std::get_if<protocol::ProgressInfo>(&e.body)) {
-          a.t = std::max(a.t, pr->t);
-          a.progress = *pr;
-          events.on_progress(*pr);
-        }
-      } else if (n->method == worker::kStarted) {
-        events.on_started(p.at("particles").get<std::int64_t>(), p.at("resumed").get<bool>(),
-                          p.at("t").get<double>());
-      } else if (n->method == worker::kSnapshot) {
-        events.on_snapshot(p.at("index").get<std::int64_t>(), p.at("t").get<double>(),
-                           p.at("file").get<std::string>());
-      } else if (n->method == worker::kCheckpoint) {
-        events.on_checkpoint({p.at("t").get<double>(), p.at("step").get<std::int64_t>()});
-      } else if (n->method == worker::kFinished) {
-        finished = p;
-      } else if (n->method == worker::kFailed) {
-        failed = p;
-      }
-    } catch (const protocol::RpcError& e) {
-      log_.warn("{}: unreadable line from its worker: {}", name, e.what());
-    } catch (const json::exception& e) {
-      log_.warn("{}: unreadable line from its worker: {}", name, e.what());
-    } catch (const std::exception& e) {
-      // The store cannot take what the run produces: stop rather than lose it.
-      store_error = e.what();
-    }
-  };
   const auto on_stderr = [&](std::string_view line) {
     log_.debug("{} worker: {}", name, line);
     tail.emplace_back(line.substr(0, 500));
@@ -254,7 +187,7 @@ Attempt LocalExecutor::run(const JobRecord& job, const std::filesystem::path& di
   const auto enforce = [&] {
     if (killed) return;
     const double elapsed = std::chrono::duration<double>(Clock::now() - started).count();
-    if (store_error) {
+    if (lines.store_error) {
       send(SIGKILL);
       killed = true;
     } else if (control.cancel.load()) {
@@ -309,9 +242,13 @@ Attempt LocalExecutor::run(const JobRecord& job, const std::filesystem::path& di
   const bool out_of_memory = (WIFEXITED(status) && WEXITSTATUS(status) == worker::kExitMemory) ||
                              last_lines.find("bad_alloc") != std::string::npos;
 
-  if (store_error) {
+  a.t = lines.t;
+  a.progress = lines.progress;
+  const auto& finished = lines.finished;
+  const auto& failed = lines.failed;
+  if (lines.store_error) {
     a.end = Attempt::End::kFailed;
-    a.error = "cannot record its results: " + *store_error;
+    a.error = "cannot record its results: " + *lines.store_error;
   } else if (cancelled) {
     a.end = Attempt::End::kCancelled;
   } else if (timed_out) {
@@ -319,24 +256,11 @@ Attempt LocalExecutor::run(const JobRecord& job, const std::filesystem::path& di
     a.error =
         fmt::format("time limit: ran {} s of wall time (--max-job-seconds)", options_.time_limit_s);
   } else if (finished && exited_ok) {
-    const std::string outcome = finished->value("outcome", "");
-    a.t = finished->value("t", a.t);
-    if (outcome == "succeeded") {
-      a.end = Attempt::End::kSucceeded;
-      if (finished->contains("summary")) a.summary = finished->at("summary");
-      if (finished->contains("progress")) {
-        a.progress = protocol::ProgressInfo::from_json(finished->at("progress"));
-      }
-    } else if (outcome == "cancelled") {
-      a.end = Attempt::End::kCancelled;
-    } else {
-      a.end = Attempt::End::kSuspended;
-    }
+    a = *lines.reported_end();
   } else if (term_sent) {
     a.end = Attempt::End::kSuspended;  // stopped while stopping: resumes from its checkpoint
   } else if (failed) {
-    a.end = Attempt::End::kFailed;
-    a.error = failed->value("error", std::string("the run failed"));
+    a = *lines.reported_end();
   } else if (out_of_memory) {
     a.end = Attempt::End::kFailed;
     a.error = fmt::format(

@@ -11,18 +11,21 @@
 #include <future>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include "asio.hpp"
 #include "http_server.hpp"
 #include "session.hpp"
 #include "sph/protocol/jsonrpc.hpp"
+#include "sph/server/command.hpp"
 #include "sph/server/data_dir.hpp"
 #include "sph/server/event_hub.hpp"
 #include "sph/server/handlers.hpp"
 #include "sph/server/local_executor.hpp"
 #include "sph/server/metrics.hpp"
 #include "sph/server/scheduler.hpp"
+#include "sph/server/slurm_executor.hpp"
 #include "sph/server/store.hpp"
 #include "sph/server/tls.hpp"
 #include "stream.hpp"
@@ -48,7 +51,7 @@ struct Server::Impl {
   std::string token;
   std::optional<Store> store;
   EventHub hub;
-  std::optional<LocalExecutor> executor;
+  std::unique_ptr<Executor> executor;
   std::optional<Scheduler> scheduler;
   std::optional<Service> service;
   std::atomic<bool> stopping{false};
@@ -88,10 +91,16 @@ void Server::start() {
   m.token = m.dir->load_or_create_token(c.token_file);
   m.store.emplace(m.dir->database());
 
+  const bool slurm = c.executor == "slurm";
+  if (!slurm && c.executor != "local") {
+    throw std::runtime_error("unknown executor " + c.executor + " (local or slurm)");
+  }
   const int total = c.threads > 0 ? c.threads : std::max(1, omp_get_num_procs());
   SchedulerOptions so;
-  so.workers = std::max(1, c.workers);
-  so.threads_per_job = std::max(1, total / so.workers);
+  // Under Slurm a worker thread only follows its batch job: as many as may be in Slurm at once,
+  // each with --threads CPUs (1 unless given).
+  so.workers = slurm ? std::max(1, c.slurm_jobs) : std::max(1, c.workers);
+  so.threads_per_job = slurm ? std::max(1, c.threads) : std::max(1, total / so.workers);
   so.checkpoint_interval_s = c.checkpoint_interval_s;
   so.max_attempts = std::max(1, c.max_attempts);
   so.jobs_dir = m.dir->jobs();
@@ -99,16 +108,34 @@ void Server::start() {
   limits.max_memory_bytes = c.max_job_memory;
   limits.max_particles = static_cast<double>(c.max_particles);
   limits = resolve_limits(limits);
-  LocalExecutorOptions eo;
-  eo.worker = c.worker.empty() ? default_worker_path() : c.worker;
-  eo.threads = so.threads_per_job;
-  eo.checkpoint_interval_s = c.checkpoint_interval_s;
-  eo.memory_limit_bytes = limits.max_memory_bytes;
-  eo.time_limit_s = c.max_job_seconds;
-  if (!std::filesystem::exists(eo.worker)) {
-    throw std::runtime_error("no worker program " + eo.worker.string() + " (sph-worker)");
+  const auto worker = c.worker.empty() ? default_worker_path() : c.worker;
+  if (!std::filesystem::exists(worker)) {
+    throw std::runtime_error("no worker program " + worker.string() + " (sph-worker)");
   }
-  m.executor.emplace(eo, *m.log);
+  if (slurm) {
+    SlurmExecutorOptions eo;
+    eo.worker = worker;
+    eo.cpus = so.threads_per_job;
+    eo.checkpoint_interval_s = c.checkpoint_interval_s;
+    eo.time_limit_s = c.max_job_seconds;
+    eo.partition = c.slurm_partition;
+    eo.account = c.slurm_account;
+    std::istringstream extra(c.slurm_extra);
+    for (std::string word; extra >> word;) eo.extra.push_back(word);
+    const auto probe = run_command({"squeue", "-h", "--me", "-o", "%i"});
+    if (!probe.ok()) {
+      throw std::runtime_error("--executor slurm: squeue does not answer: " + probe.message());
+    }
+    m.executor = std::make_unique<SlurmExecutor>(eo, *m.log);
+  } else {
+    LocalExecutorOptions eo;
+    eo.worker = worker;
+    eo.threads = so.threads_per_job;
+    eo.checkpoint_interval_s = c.checkpoint_interval_s;
+    eo.memory_limit_bytes = limits.max_memory_bytes;
+    eo.time_limit_s = c.max_job_seconds;
+    m.executor = std::make_unique<LocalExecutor>(eo, *m.log);
+  }
   m.scheduler.emplace(*m.store, m.hub, *m.executor, so, m.log);
   m.validators.emplace(2);
   m.service.emplace(
@@ -146,9 +173,9 @@ void Server::start() {
       "sphd listening on {}:{}{}, data in {}, {} worker(s) x {} thread(s), checkpoints every {} s",
       c.host, m.port, m.tls ? " (TLS)" : "", c.data_dir.string(), so.workers, so.threads_per_job,
       c.checkpoint_interval_s);
-  m.log->info("jobs run in {}, at most {:.3g} particles and {} MiB each, {} attempt(s)",
-              eo.worker.string(), limits.max_particles, limits.max_memory_bytes >> 20,
-              so.max_attempts);
+  m.log->info("jobs run in {}{}, at most {:.3g} particles and {} MiB each, {} attempt(s)",
+              worker.string(), slurm ? " as Slurm batch jobs" : "", limits.max_particles,
+              limits.max_memory_bytes >> 20, so.max_attempts);
 }
 
 void Server::Impl::setup_tls() {

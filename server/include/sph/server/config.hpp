@@ -60,6 +60,12 @@ struct ServerConfig {
   std::uint64_t max_job_memory = 0;  // bytes of address space per job; default half the RAM
   std::int64_t max_particles = 0;    // default: what max_job_memory holds
   double max_job_seconds = 0.0;      // wall time of one attempt; 0: no limit
+  // Where jobs run: "local" (child processes, local_executor.hpp) or "slurm" (batch jobs,
+  // slurm_executor.hpp; then `threads` are each job's CPUs and slurm_jobs are in Slurm at once).
+  std::string executor = "local";
+  std::string slurm_partition, slurm_account;
+  std::string slurm_extra;  // more sbatch arguments, split at spaces
+  int slurm_jobs = 32;
   bool operator==(const ServerConfig&) const = default;
 };
 

@@ -77,8 +77,12 @@ $MARK: a one-node Slurm on localhost.
 ClusterName=sphlocal
 SlurmctldHost=localhost
 SlurmUser=root
+# Jobs that ask no memory get 1 GiB per CPU (not the whole node).
+DefMemPerCPU=1024
 SlurmdUser=root
 AuthType=auth/munge
+# A requeued job waits cred_expire seconds before it starts again (120 by default).
+AuthInfo=cred_expire=10
 CredType=cred/munge
 StateSaveLocation=$ROOT/state
 SlurmdSpoolDir=$ROOT/spool
@@ -175,8 +179,10 @@ stop_pid() {
 
 stop() {
   if alive "$ROOT/run/slurmctld.pid"; then
-    scancel --full --quiet --cluster=sphlocal --state=PENDING 2>/dev/null || true
-    scancel --full --quiet 2>/dev/null || true
+    local jobs
+    jobs=$(squeue -h -o %i 2>/dev/null || true)
+    # shellcheck disable=SC2086
+    [ -z "$jobs" ] || scancel $jobs 2>/dev/null || true
     wait_for "jobs to end" sh -c '[ -z "$(squeue -h -o %i 2>/dev/null)" ]' ||
       echo "slurm-local: jobs still listed after scancel; stopping anyway" >&2
   fi

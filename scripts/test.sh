@@ -3,7 +3,8 @@
 # ecosystem, browser). Usage: scripts/test.sh [ctest options, e.g. -L unit]
 # Beyond scripts/setup.sh (the main job's packages): the `ecosystem` tests open a run in ParaView
 # and meshio (about 600 MB, ParaView most of it), the dashboard's test drives headless Chromium,
-# and the Python client's tests run under pytest. Those packages are installed here only.
+# the Python client's tests run under pytest, and the `slurm` tests run sphd --executor slurm on
+# a one-node Slurm (scripts/slurm-local.sh). Those packages are installed here only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -12,6 +13,7 @@ TEST_PACKAGES=(
   xvfb libgl1-mesa-dri libglx-mesa0
   dpkg-dev file
   chromium chromium-driver python3-selenium python3-pytest
+  slurm-wlm munge
 )
 missing=()
 for p in "${TEST_PACKAGES[@]}"; do

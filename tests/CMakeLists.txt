@@ -1,6 +1,7 @@
 # Tests mirror the source folders. Labels: `unit` (fast, seconds), `physics` (whole-case runs,
 # Release), `service` (a real daemon on loopback), `ecosystem` (outputs opened by ParaView and
-# meshio), `packaging` (cmake --install and the .deb, each running its sph-run).
+# meshio), `packaging` (cmake --install and the .deb, each running its sph-run), `slurm` (sphd
+# --executor slurm on a one-node Slurm that the tests start and stop).
 # `ctest -L unit` runs the fast ones.
 include(GoogleTest)
 
@@ -24,3 +25,4 @@ add_subdirectory(server)
 add_subdirectory(client)
 add_subdirectory(ecosystem)
 add_subdirectory(packaging)
+add_subdirectory(slurm)

@@ -1,0 +1,266 @@
+// sphd --executor slurm against the one-node Slurm of scripts/slurm-local.sh (started and
+// stopped around these tests by the CTest fixture in CMakeLists.txt): two jobs with streams equal
+// to the local executor's, job.cancel reaching scancel, scancel from outside recorded as
+// cancelled, slurmd killed mid-job (Slurm requeues the batch job, which resumes from its
+// checkpoint), and sphd killed with -9 mid-job (it re-attaches; no second batch job).
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <thread>
+
+#include "service_fixtures.hpp"
+#include "sph/server/command.hpp"
+#include "sphd_process.hpp"
+
+namespace sph::test {
+namespace {
+
+using nlohmann::json;
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+using sph::server::run_command;
+
+const std::filesystem::path kSlurmDir = [] {
+  const char* d = std::getenv("SPH_SLURM_DIR");
+  return std::filesystem::path(d != nullptr ? d : "/var/tmp/sph-slurm-local");
+}();
+
+std::string read_line(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::string s;
+  std::getline(in, s);
+  return s;
+}
+
+std::unique_ptr<RpcClient> connect(const SphdProcess& p, const std::filesystem::path& data) {
+  auto c = std::make_unique<RpcClient>("127.0.0.1", p.port());
+  c->hello(read_line(data / "token"));
+  return c;
+}
+
+std::vector<std::string> slurm_args(std::vector<std::string> more = {}) {
+  std::vector<std::string> a = {"--executor", "slurm", "--checkpoint-interval", "0.5"};
+  a.insert(a.end(), more.begin(), more.end());
+  return a;
+}
+
+// Batch jobs named `name` in squeue: "ID STATE" each.
+std::vector<std::string> squeue(const std::string& name) {
+  const auto r = run_command({"squeue", "-h", "-n", name, "-o", "%i %T"});
+  EXPECT_TRUE(r.ok()) << r.message();
+  std::vector<std::string> jobs;
+  std::istringstream in(r.out);
+  for (std::string l; std::getline(in, l);) jobs.push_back(l);
+  return jobs;
+}
+
+// Polls `ok` every 100 ms until it holds; fails the test after `timeout`.
+bool eventually(const std::function<bool()>& ok, Seconds timeout, const std::string& what) {
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(timeout);
+  while (Clock::now() < deadline) {
+    if (ok()) return true;
+    std::this_thread::sleep_for(100ms);
+  }
+  ADD_FAILURE() << "not within " << timeout.count() << " s: " << what;
+  return false;
+}
+
+std::string submit(RpcClient& c, const json& case_json) {
+  return c.result("job.submit", {{"case", case_json}})["job_id"].get<std::string>();
+}
+
+// The whole stream of a job that has ended.
+std::vector<json> stream(RpcClient& c, const std::string& job) {
+  c.result("job.subscribe", {{"job_id", job}, {"after_seq", 0}});
+  return events_until(c, is_final_state, Seconds(60));
+}
+
+// What a stream says of the run itself: every event but progress (whose count follows the wall
+// clock), without its job id and number.
+std::vector<json> run_content(const std::vector<json>& events) {
+  std::vector<json> out;
+  for (json e : events) {
+    if (e["kind"] == "progress") continue;
+    e.erase("job_id");
+    e.erase("seq");
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+// The job's Slurm batch job, from squeue once it is listed running.
+std::string running_batch_job(const std::string& job) {
+  std::string id;
+  eventually(
+      [&] {
+        for (const auto& l : squeue(job)) {
+          if (l.ends_with(" RUNNING")) id = l.substr(0, l.find(' '));
+        }
+        return !id.empty();
+      },
+      Seconds(90), job + " running in squeue");
+  return id;
+}
+
+TEST(Slurm, TwoJobsStreamContiguouslyAndAsTheLocalExecutors) {
+  const json c0 = taylor_green(0.05, 0.4);
+  TempDir dir;
+  std::vector<json> local;
+  {
+    SphdProcess sphd(dir.path() / "local");
+    auto c = connect(sphd, dir.path() / "local");
+    const auto job = submit(*c, c0);
+    local = stream(*c, job);
+  }
+  ASSERT_FALSE(local.empty());
+  ASSERT_EQ(local.back()["state"], "succeeded");
+
+  const auto data = dir.path() / "slurm";
+  SphdProcess sphd(data, slurm_args());
+  auto c = connect(sphd, data);
+  const std::vector<std::string> jobs = {submit(*c, c0), submit(*c, c0)};
+  bool listed = false;
+  eventually(
+      [&] {
+        listed = listed || !squeue(jobs[0]).empty() || !squeue(jobs[1]).empty();
+        for (const auto& j : jobs) {
+          const auto s = c->result("job.get", {{"job_id", j}})["state"];
+          if (s == "queued" || s == "running") return false;
+        }
+        return true;
+      },
+      Seconds(180), "both jobs end");
+  EXPECT_TRUE(listed) << "the jobs went through Slurm";
+  for (const auto& j : jobs) {
+    SCOPED_TRACE(j);
+    const auto events = stream(*c, j);
+    expect_contiguous(events);
+    EXPECT_EQ(events.back()["state"], "succeeded");
+    EXPECT_EQ(run_content(events), run_content(local))
+        << "the same samples, snapshots and states as from the local executor";
+    const json record = json::parse(std::ifstream(data / "jobs" / j / "slurm.json"));
+    EXPECT_FALSE(record["slurm_job"].get<std::string>().empty());
+  }
+}
+
+TEST(Slurm, JobCancelLeavesSqueueAndEndsCancelled) {
+  TempDir dir;
+  SphdProcess sphd(dir.path(), slurm_args());
+  auto c = connect(sphd, dir.path());
+  const auto job = submit(*c, endless_case());
+  running_batch_job(job);
+  c->result("job.cancel", {{"job_id", job}});
+  eventually(
+      [&] {
+        return c->result("job.get", {{"job_id", job}})["state"] == "cancelled" &&
+               squeue(job).empty();
+      },
+      Seconds(60), "cancelled and out of squeue");
+  EXPECT_TRUE(c->result("job.get", {{"job_id", job}})["error"].is_null())
+      << "cancelled through the protocol: no other reason";
+}
+
+TEST(Slurm, ScancelFromOutsideIsRecordedAsCancelledWithTheReason) {
+  TempDir dir;
+  SphdProcess sphd(dir.path(), slurm_args());
+  auto c = connect(sphd, dir.path());
+  const auto job = submit(*c, endless_case());
+  const auto batch = running_batch_job(job);
+  const auto cancelled = run_command({"scancel", batch});
+  ASSERT_TRUE(cancelled.ok()) << cancelled.message();
+  const json j = wait_for_job(
+      *c, job, [](const json& r) { return r["state"] != "running"; }, Seconds(60));
+  EXPECT_EQ(j["state"], "cancelled");
+  EXPECT_NE(j.value("error", std::string()).find("cancelled in Slurm"), std::string::npos)
+      << j.dump();
+  EXPECT_NE(j.value("error", std::string()).find(batch), std::string::npos) << j.dump();
+}
+
+// Without its slurmd the node stops answering; after SlurmdTimeout slurmctld marks it down and
+// requeues the batch job (sphd submits with --requeue, since a requeued run resumes from its
+// checkpoint), and slurmd, once back, ends the old run. The batch job runs again and resumes
+// from its checkpoint; the stream stays contiguous. (The job runs until cancelled, so that the
+// node's ~25 s of silence always falls in the middle of it, however fast the machine.)
+TEST(Slurm, SlurmdKilledMidJobRequeuesTheJobWhichResumesFromItsCheckpoint) {
+  TempDir dir;
+  SphdProcess sphd(dir.path(), slurm_args());
+  auto c = connect(sphd, dir.path());
+  const auto job = submit(*c, endless_case());
+  const auto batch = running_batch_job(job);
+  wait_for_job(
+      *c, job, [](const json& j) { return !j["checkpoint"].is_null(); }, Seconds(60));
+  const auto slurmd = std::stoi(read_line(kSlurmDir / "run" / "slurmd.pid"));
+  ASSERT_EQ(::kill(slurmd, SIGKILL), 0);
+  eventually(
+      [&] {
+        const auto q = squeue(job);
+        return q.size() == 1 && q[0] == batch + " PENDING";
+      },
+      Seconds(120), "the batch job requeued once the node is down");
+  const auto restart = run_command({"scripts/slurm-local.sh", "start"}, 120.0);
+  ASSERT_TRUE(restart.ok()) << restart.message();
+  const json resumed = wait_for_job(
+      *c, job, [](const json& j) { return j["resumes"].get<int>() >= 1; }, Seconds(120));
+  EXPECT_EQ(resumed["state"], "running");
+  EXPECT_EQ(squeue(job), std::vector<std::string>{batch + " RUNNING"})
+      << "the same batch job runs again";
+  // A sample or two after the resume, then the end.
+  const auto seq = resumed["latest_seq"].get<std::int64_t>();
+  wait_for_job(
+      *c, job, [&](const json& j) { return j["latest_seq"].get<std::int64_t>() > seq + 2; },
+      Seconds(60));
+  c->result("job.cancel", {{"job_id", job}});
+  const auto events = stream(*c, job);
+  expect_contiguous(events);
+  EXPECT_EQ(events.back()["state"], "cancelled");
+  const json record = json::parse(std::ifstream(dir.path() / "jobs" / job / "slurm.json"));
+  EXPECT_EQ(record["slurm_job"], batch) << "the same batch job, requeued";
+  EXPECT_FALSE(record["requeues"].empty()) << "sphd saw the requeue: " << record.dump();
+  EXPECT_NE(sphd.output().find("Slurm requeued batch job " + batch), std::string::npos);
+}
+
+TEST(Slurm, SphdKilledMidJobReattachesWithoutASecondBatchJob) {
+  TempDir dir;
+  const auto data = dir.path() / "data";
+  std::string job, batch;
+  std::vector<json> events;
+  {
+    SphdProcess sphd(data, slurm_args());
+    auto c = connect(sphd, data);
+    job = submit(*c, taylor_green(0.05, 8.0));
+    c->result("job.subscribe", {{"job_id", job}, {"after_seq", 0}});
+    batch = running_batch_job(job);
+    events = events_until(*c, [](const json& e) { return e["kind"] == "sample" && e["t"] > 0.5; });
+    sphd.signal(SIGKILL);
+    EXPECT_EQ(sphd.wait(Seconds(30)), -SIGKILL);
+  }
+  EXPECT_EQ(squeue(job), std::vector<std::string>{batch + " RUNNING"})
+      << "the batch job runs on without sphd";
+  SphdProcess sphd(data, slurm_args());
+  auto c = connect(sphd, data);
+  c->result("job.subscribe", {{"job_id", job}, {"after_seq", events.back()["seq"]}});
+  std::size_t most = 0;
+  const auto rest = events_until(
+      *c,
+      [&](const json& e) {
+        most = std::max(most, squeue(job).size());
+        return is_final_state(e);
+      },
+      Seconds(120));
+  events.insert(events.end(), rest.begin(), rest.end());
+  expect_contiguous(events);
+  EXPECT_EQ(events.back()["state"], "succeeded");
+  EXPECT_LE(most, 1u) << "never a second batch job for the job";
+  const json j = c->result("job.get", {{"job_id", job}});
+  EXPECT_EQ(j["resumes"], 0) << "followed to its end, never restarted";
+  const json record = json::parse(std::ifstream(data / "jobs" / job / "slurm.json"));
+  EXPECT_EQ(record["slurm_job"], batch);
+  EXPECT_NE(sphd.output().find("re-attached to Slurm batch job " + batch), std::string::npos);
+}
+
+}  // namespace
+}  // namespace sph::test

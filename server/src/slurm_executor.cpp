@@ -325,6 +325,8 @@ Attempt SlurmExecutor::run(const JobRecord& job, const std::filesystem::path& di
         throw std::runtime_error("squeue failed: not submitting, to never run a job twice");
       }
       if (!mine.empty()) {
+        // Its lines follow those recorded from the batch job before it, if any.
+        if (recorded) rec.start = rec.recorded_to = recorded->recorded_to;
         rec.slurm_job = mine.front().id;
         for (std::size_t i = 1; i < mine.size(); ++i) {
           log_.warn("{}: cancelling Slurm batch job {}, a second copy", name, mine[i].id);
@@ -349,30 +351,13 @@ Attempt SlurmExecutor::run(const JobRecord& job, const std::filesystem::path& di
   LogFollower follower(log_file, rec.start);
   std::optional<int> exit_status;
   std::string last_state;
+  bool was_running = false;
+  std::string requeue_reason = "reason not seen by sphd";
   bool cancel_sent = false;
   auto saved = Clock::now();
   std::int64_t recorded_to = rec.recorded_to;
-  const auto drain = [&] {
-    follower.poll([&](std::string_view text, std::int64_t end) {
-      const bool record = end > rec.recorded_to;
-      const auto n = lines.line(text, record);
-      if (record && !lines.store_error) recorded_to = end;
-      if (!n) return;
-      if (n->method == kAttemptMark) {
-        lines.new_attempt();
-        exit_status.reset();
-        const auto restarts = n->params.value("restarts", 0);
-        if (restarts > 0 && record) {
-          log_.warn("{}: Slurm batch job {} started again after a requeue (restart {}), on {}",
-                    name, rec.slurm_job, restarts, n->params.value("node", std::string()));
-        }
-      } else if (n->method == kExitMark) {
-        exit_status = n->params.value("status", -1);
-      }
-    });
-  };
   const auto save = [&](bool now) {
-    if (recorded_to == rec.recorded_to) return;
+    if (!now && recorded_to == rec.recorded_to) return;
     if (!now && Clock::now() - saved < std::chrono::seconds(1)) return;
     rec.recorded_to = recorded_to;
     try {
@@ -381,6 +366,34 @@ Attempt SlurmExecutor::run(const JobRecord& job, const std::filesystem::path& di
       log_.warn("{}: cannot write {}: {}", name, kRecord, e.what());
     }
     saved = Clock::now();
+  };
+  const auto drain = [&] {
+    follower.poll([&](std::string_view text, std::int64_t end) {
+      const bool record = end > rec.recorded_to;
+      const int starts = lines.starts;
+      const auto n = lines.line(text, record);
+      if (record && !lines.store_error) recorded_to = end;
+      // A start counts a resume: never record it twice.
+      if (lines.starts != starts) save(true);
+      if (!n) return;
+      if (n->method == kAttemptMark) {
+        lines.new_attempt();
+        exit_status.reset();
+        const auto restarts = n->params.value("restarts", 0);
+        if (restarts > 0 && record) {
+          const auto node = n->params.value("node", std::string());
+          log_.warn(
+              "{}: Slurm requeued batch job {} ({}); restart {} on {} resumes from its "
+              "checkpoint",
+              name, rec.slurm_job, requeue_reason, restarts, node);
+          rec.requeues.push_back(
+              {{"restart", restarts}, {"t", lines.t}, {"node", node}, {"reason", requeue_reason}});
+          save(true);
+        }
+      } else if (n->method == kExitMark) {
+        exit_status = n->params.value("status", -1);
+      }
+    });
   };
   const auto ended = [&] {
     std::lock_guard lock(mutex_);
@@ -418,15 +431,12 @@ Attempt SlurmExecutor::run(const JobRecord& job, const std::filesystem::path& di
       if (it->state != last_state) {
         log_.info("{}: Slurm batch job {} {} (reason: {})", name, rec.slurm_job, it->state,
                   it->reason);
-        if (last_state == "RUNNING" && (it->state == "PENDING" || it->state == "REQUEUED")) {
-          log_.warn("{}: Slurm requeued batch job {} (reason: {}); it resumes from its checkpoint",
-                    name, rec.slurm_job, it->reason);
-          rec.requeues.push_back({{"t", lines.t}, {"reason", it->reason}});
-          save(true);
-          try {
-            write_record(dir, rec);
-          } catch (const std::exception&) {
-          }
+        if (it->state == "RUNNING") {
+          was_running = true;
+        } else if (was_running && it->state != "COMPLETING") {
+          // Back in the queue after it ran: requeued (its next attempt's mark records it).
+          requeue_reason = fmt::format("seen {}, reason {}", it->state, it->reason);
+          was_running = false;
         }
         last_state = it->state;
       }

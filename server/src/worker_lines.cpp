@@ -61,6 +61,7 @@ std::optional<protocol::Notification> WorkerLines::line(std::string_view text, b
       }
     } else if (n->method == worker::kStarted) {
       if (record) {
+        ++starts;
         events_.on_started(p.at("particles").get<std::int64_t>(), p.at("resumed").get<bool>(),
                            p.at("t").get<double>());
       }

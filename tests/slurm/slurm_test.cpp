@@ -1,8 +1,9 @@
 // sphd --executor slurm against the one-node Slurm of scripts/slurm-local.sh (started and
 // stopped around these tests by the CTest fixture in CMakeLists.txt): two jobs with streams equal
 // to the local executor's, job.cancel reaching scancel, scancel from outside recorded as
-// cancelled, slurmd killed mid-job (Slurm requeues the batch job, which resumes from its
-// checkpoint), and sphd killed with -9 mid-job (it re-attaches; no second batch job).
+// cancelled, scontrol requeue and slurmd killed mid-job (Slurm requeues the batch job, which
+// resumes from its checkpoint), and sphd killed with -9 mid-job (it re-attaches; no second batch
+// job).
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -178,6 +179,31 @@ TEST(Slurm, ScancelFromOutsideIsRecordedAsCancelledWithTheReason) {
   EXPECT_NE(j.value("error", std::string()).find("cancelled in Slurm"), std::string::npos)
       << j.dump();
   EXPECT_NE(j.value("error", std::string()).find(batch), std::string::npos) << j.dump();
+}
+
+// An administrator's requeue: the batch job stops (SIGTERM: the worker checkpoints), waits in
+// the queue, runs again and resumes; sphd notes the requeue with Slurm's reason and the stream
+// goes on without a gap.
+TEST(Slurm, ScontrolRequeueResumesTheJobFromItsCheckpoint) {
+  TempDir dir;
+  SphdProcess sphd(dir.path(), slurm_args());
+  auto c = connect(sphd, dir.path());
+  const auto job = submit(*c, endless_case());
+  const auto batch = running_batch_job(job);
+  wait_for_job(
+      *c, job, [](const json& j) { return !j["checkpoint"].is_null(); }, Seconds(60));
+  const auto requeue = run_command({"scontrol", "requeue", batch});
+  ASSERT_TRUE(requeue.ok()) << requeue.message();
+  const json resumed = wait_for_job(
+      *c, job, [](const json& j) { return j["resumes"].get<int>() >= 1; }, Seconds(120));
+  EXPECT_EQ(resumed["state"], "running");
+  c->result("job.cancel", {{"job_id", job}});
+  const auto events = stream(*c, job);
+  expect_contiguous(events);
+  EXPECT_EQ(events.back()["state"], "cancelled");
+  const json record = json::parse(std::ifstream(dir.path() / "jobs" / job / "slurm.json"));
+  EXPECT_EQ(record["slurm_job"], batch);
+  EXPECT_FALSE(record["requeues"].empty()) << record.dump();
 }
 
 // Without its slurmd the node stops answering; after SlurmdTimeout slurmctld marks it down and

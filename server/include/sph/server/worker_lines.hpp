@@ -39,6 +39,7 @@ class WorkerLines {
   std::optional<protocol::ProgressInfo> progress;
   std::optional<nlohmann::json> finished, failed;
   std::optional<std::string> store_error;  // the store cannot take what the run produces
+  int starts = 0;                          // worker.started lines recorded
 
  private:
   std::string job_;

@@ -27,7 +27,14 @@ if [ "$(id -u)" -ne 0 ]; then
   exec sudo --preserve-env=SPH_SLURM_DIR,SPH_SLURM_TIMEOUT "$0" "$@"
 fi
 
-alive() { [ -f "$1" ] && kill -0 "$(cat "$1")" 2>/dev/null; }
+# The process of a pid file runs (a zombie, not yet reaped, does not).
+alive() {
+  [ -f "$1" ] || return 1
+  local pid state
+  pid=$(cat "$1")
+  state=$(awk '{print $3}' "/proc/$pid/stat" 2>/dev/null) || return 1
+  [ -n "$state" ] && [ "$state" != Z ]
+}
 
 # Waits until the command succeeds, at most DEADLINE_S seconds.
 wait_for() {
@@ -47,7 +54,16 @@ stepd_pids() {
   local p exe
   for p in /proc/[0-9]*; do
     exe=$(readlink "$p/exe" 2>/dev/null) || continue
-    [ "$exe" = /usr/sbin/slurmstepd ] && echo "${p#/proc/}"
+    case "$exe" in */slurmstepd | */slurmstepd-wlm) echo "${p#/proc/}" ;; esac
+  done
+  return 0
+}
+
+# True when none of the given processes runs.
+none_alive() {
+  local p
+  for p in "$@"; do
+    case $(awk '{print $3}' "/proc/$p/stat" 2>/dev/null) in "" | Z) ;; *) return 1 ;; esac
   done
   return 0
 }
@@ -171,7 +187,7 @@ stop_pid() {
   local pid
   pid=$(cat "$file")
   kill "$pid" 2>/dev/null || true
-  if ! wait_for "$name" sh -c "! kill -0 $pid 2>/dev/null"; then
+  if ! wait_for "$name" none_alive "$pid"; then
     kill -9 "$pid" 2>/dev/null || true
   fi
   rm -f "$file"
@@ -183,21 +199,23 @@ stop() {
     jobs=$(squeue -h -o %i 2>/dev/null || true)
     # shellcheck disable=SC2086
     [ -z "$jobs" ] || scancel $jobs 2>/dev/null || true
-    wait_for "jobs to end" sh -c '[ -z "$(squeue -h -o %i 2>/dev/null)" ]' ||
-      echo "slurm-local: jobs still listed after scancel; stopping anyway" >&2
+    # Without slurmd the jobs cannot end: their steps are ended below.
+    if alive "$ROOT/run/slurmd.pid"; then
+      wait_for "jobs to end" sh -c '[ -z "$(squeue -h -o %i 2>/dev/null)" ]' ||
+        echo "slurm-local: jobs still listed after scancel; stopping anyway" >&2
+    fi
   fi
   stop_pid "$ROOT/run/slurmd.pid" slurmd
   stop_pid "$ROOT/run/slurmctld.pid" slurmctld
   # Job steps outlive a killed slurmd; with slurmd gone they are ours to end.
   local left="" s
-  for s in $(stepd_pids); do left="$left $(tree_pids "$s")"; done
-  if [ -n "$left" ]; then
+  for s in $(stepd_pids); do left="$left $(tree_pids "$s" | tr '\n' ' ')"; done
+  if [ -n "${left// /}" ]; then
     # shellcheck disable=SC2086
     kill -9 $left 2>/dev/null || true
   fi
   stop_pid "$ROOT/run/munged.pid" munged
-  wait_for "job steps" sh -c "for p in $left; do ! kill -0 \$p 2>/dev/null || exit 1; done" ||
-    die "job steps still running:$left"
+  wait_for "job steps" none_alive $left || die "job steps still running:$left"
   say "stopped"
 }
 

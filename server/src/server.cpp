@@ -1,6 +1,7 @@
 #include "sph/server/server.hpp"
 
 #include <omp.h>
+#include <unistd.h>
 
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -122,7 +123,7 @@ void Server::start() {
     eo.account = c.slurm_account;
     std::istringstream extra(c.slurm_extra);
     for (std::string word; extra >> word;) eo.extra.push_back(word);
-    const auto probe = run_command({"squeue", "-h", "--me", "-o", "%i"});
+    const auto probe = run_command({"squeue", "-h", "-u", std::to_string(::getuid()), "-o", "%i"});
     if (!probe.ok()) {
       throw std::runtime_error("--executor slurm: squeue does not answer: " + probe.message());
     }

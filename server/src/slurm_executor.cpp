@@ -187,7 +187,8 @@ std::optional<std::vector<SlurmJob>> SlurmExecutor::queue(Clock::time_point not_
       std::chrono::duration<double>(now - polled_).count() < options_.poll_interval_s) {
     return queue_;
   }
-  const auto r = run_command({"squeue", "-h", "--me", "-o", "%i|%T|%r|%j|%Z"});
+  const auto r =
+      run_command({"squeue", "-h", "-u", std::to_string(::getuid()), "-o", "%i|%T|%r|%j|%Z"});
   polled_ = now;
   if (!r.ok()) {
     log_.warn("squeue failed: {}", r.message());
@@ -314,15 +315,24 @@ Attempt SlurmExecutor::run(const JobRecord& job, const std::filesystem::path& di
     log_.info("{}: re-attached to Slurm batch job {}", name, rec.slurm_job);
   } else {
     try {
+      // Without squeue nobody can tell whether a batch job runs already: wait for it.
+      auto q = queue();
+      for (bool logged = false; !q; logged = true) {
+        if (!logged) log_.warn("{}: waiting for squeue before submitting", name);
+        if (control.cancel.load() || control.suspend.load()) {
+          a.end = control.cancel.load() ? Attempt::End::kCancelled : Attempt::End::kSuspended;
+          return a;
+        }
+        std::this_thread::sleep_for(std::chrono::seconds(2));
+        q = queue();
+      }
       std::vector<SlurmJob> mine;
-      if (const auto q = queue()) {
+      {
         const auto d = std::filesystem::absolute(dir).string();
         std::lock_guard lock(mutex_);
         for (const auto& j : *q) {
           if (j.name == name && j.work_dir == d && !ended_.contains(j.id)) mine.push_back(j);
         }
-      } else {
-        throw std::runtime_error("squeue failed: not submitting, to never run a job twice");
       }
       if (!mine.empty()) {
         // Its lines follow those recorded from the batch job before it, if any.

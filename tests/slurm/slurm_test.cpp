@@ -257,7 +257,7 @@ TEST(Slurm, SphdKilledMidJobReattachesWithoutASecondBatchJob) {
   {
     SphdProcess sphd(data, slurm_args());
     auto c = connect(sphd, data);
-    job = submit(*c, taylor_green(0.05, 8.0));
+    job = submit(*c, taylor_green(0.05, 15.0));
     c->result("job.subscribe", {{"job_id", job}, {"after_seq", 0}});
     batch = running_batch_job(job);
     events = events_until(*c, [](const json& e) { return e["kind"] == "sample" && e["t"] > 0.5; });

@@ -10,7 +10,7 @@
 //                   far they are recorded in the store: after a restart sphd re-attaches to that
 //                   batch job (or to one named after the job in the same folder, if sphd died
 //                   between sbatch and writing the file) instead of submitting a second one.
-// States come from squeue (one call per poll for every job), then scontrol show job, then sacct.
+// States come from squeue (one call per poll for every job of this user), then scontrol show job, then sacct.
 // job.cancel is scancel. A batch job that Slurm cancels, fails, times out, preempts or requeues
 // is logged with Slurm's reason; its end becomes the job's (a preempted or node-failed job
 // resumes from its checkpoint in a new batch job, as a crash does locally). Stopping sphd leaves

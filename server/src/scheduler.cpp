@@ -46,6 +46,7 @@ std::optional<Scheduler::Claim> Scheduler::claim_locked() {
     auto job = store_.job(id);
     if (!job || job->state != JobState::kRunning) continue;
     if (job->cancel_requested) {
+      executor_.abandon(*job, job_dir(options_.jobs_dir, id));
       if (auto e = store_.transition(
               id, {JobState::kRunning},
               {JobState::kCancelled, job->progress ? job->progress->t : 0.0, {}, {}, {}},
@@ -115,6 +116,7 @@ std::optional<protocol::JobStateResult> Scheduler::cancel(std::int64_t id) {
   const bool orphan = std::find(orphans_.begin(), orphans_.end(), id) != orphans_.end();
   if (job->state == JobState::kQueued || (job->state == JobState::kRunning && orphan)) {
     std::erase(orphans_, id);
+    if (orphan) executor_.abandon(*job, job_dir(options_.jobs_dir, id));
     const double t = job->progress ? job->progress->t : 0.0;
     if (auto e =
             store_.transition(id, {job->state}, {JobState::kCancelled, t, {}, {}, {}}, now_ms())) {

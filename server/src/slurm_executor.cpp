@@ -293,6 +293,22 @@ std::string SlurmExecutor::submit(const JobRecord& job, const std::filesystem::p
   return id;
 }
 
+void SlurmExecutor::abandon(const JobRecord& job, const std::filesystem::path& dir) {
+  const auto rec = read_record(dir);
+  if (!rec) return;
+  {
+    std::lock_guard lock(mutex_);
+    if (!ended_.insert(rec->slurm_job).second) return;
+  }
+  const auto r = run_command({"scancel", rec->slurm_job});
+  if (r.ok()) {
+    log_.info("{}: scancel {} (cancelled before sphd re-attached)", format_job_id(job.id),
+              rec->slurm_job);
+  } else {
+    log_.warn("{}: scancel {} failed: {}", format_job_id(job.id), rec->slurm_job, r.message());
+  }
+}
+
 Attempt SlurmExecutor::run(const JobRecord& job, const std::filesystem::path& dir, bool resume,
                            ExecutionEvents& events, sph::RunControl& control) {
   const std::string name = format_job_id(job.id);

@@ -290,3 +290,46 @@ TEST(Slurm, SphdKilledMidJobReattachesWithoutASecondBatchJob) {
 
 }  // namespace
 }  // namespace sph::test
+
+namespace sph::test {
+namespace {
+
+// A job left running in Slurm by a killed sphd and cancelled before the new sphd follows it
+// again (here: it restarts with room for one batch job, so the second waits): its batch job is
+// cancelled too, not left running unwatched.
+TEST(Slurm, AJobCancelledBeforeItsReattachLeavesSqueue) {
+  TempDir dir;
+  const auto data = dir.path() / "data";
+  std::vector<std::string> jobs;
+  {
+    SphdProcess sphd(data, slurm_args({"--slurm-jobs", "2"}));
+    auto c = connect(sphd, data);
+    jobs = {submit(*c, endless_case()), submit(*c, endless_case())};
+    for (const auto& j : jobs) running_batch_job(j);
+    sphd.signal(SIGKILL);
+    EXPECT_EQ(sphd.wait(Seconds(30)), -SIGKILL);
+  }
+  SphdProcess sphd(data, slurm_args({"--slurm-jobs", "1"}));
+  auto c = connect(sphd, data);
+  std::string followed, waiting;
+  eventually(
+      [&] {
+        const auto out = sphd.output();
+        for (const auto& j : jobs) {
+          if (out.find(j + ": re-attached") != std::string::npos) followed = j;
+        }
+        return !followed.empty();
+      },
+      Seconds(30), "one job re-attached");
+  waiting = followed == jobs[0] ? jobs[1] : jobs[0];
+  EXPECT_EQ(squeue(waiting).size(), 1u) << "its batch job still runs";
+  EXPECT_EQ(c->result("job.cancel", {{"job_id", waiting}})["state"], "cancelled");
+  eventually([&] { return squeue(waiting).empty(); }, Seconds(60), waiting + " out of squeue");
+  c->result("job.cancel", {{"job_id", followed}});
+  wait_for_job(
+      *c, followed, [](const json& j) { return j["state"] == "cancelled"; }, Seconds(60));
+  eventually([&] { return squeue(followed).empty(); }, Seconds(60), followed + " out of squeue");
+}
+
+}  // namespace
+}  // namespace sph::test

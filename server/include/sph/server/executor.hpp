@@ -51,6 +51,9 @@ class Executor {
   // or `control` stops it (cancel: at once; suspend: after a checkpoint). Blocks; never throws.
   virtual Attempt run(const JobRecord& job, const std::filesystem::path& dir, bool resume,
                       ExecutionEvents& events, sph::RunControl& control) = 0;
+  // `job` was left running by an earlier daemon and ends (cancelled) before run() picks it up
+  // again: stops whatever may still run it elsewhere (a batch job). Never throws.
+  virtual void abandon(const JobRecord& /*job*/, const std::filesystem::path& /*dir*/) {}
 };
 
 }  // namespace sph::server

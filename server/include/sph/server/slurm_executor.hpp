@@ -10,9 +10,9 @@
 //                   far they are recorded in the store: after a restart sphd re-attaches to that
 //                   batch job (or to one named after the job in the same folder, if sphd died
 //                   between sbatch and writing the file) instead of submitting a second one.
-// States come from squeue (one call per poll for every job of this user), then scontrol show job, then sacct.
-// job.cancel is scancel. A batch job that Slurm cancels, fails, times out, preempts or requeues
-// is logged with Slurm's reason; its end becomes the job's (a preempted or node-failed job
+// States come from squeue (one call per poll for every job of this user), then scontrol show job,
+// then sacct. job.cancel is scancel. A batch job that Slurm cancels, fails, times out, preempts or
+// requeues is logged with Slurm's reason; its end becomes the job's (a preempted or node-failed job
 // resumes from its checkpoint in a new batch job, as a crash does locally). Stopping sphd leaves
 // the batch jobs running.
 #pragma once
@@ -56,6 +56,8 @@ class SlurmExecutor : public Executor {
   SlurmExecutor(SlurmExecutorOptions options, spdlog::logger& log);
   Attempt run(const JobRecord& job, const std::filesystem::path& dir, bool resume,
               ExecutionEvents& events, sph::RunControl& control) override;
+  // scancel of the batch job that slurm.json names.
+  void abandon(const JobRecord& job, const std::filesystem::path& dir) override;
 
  private:
   // The batch jobs in squeue (of this user), at most poll_interval_s old and listed after

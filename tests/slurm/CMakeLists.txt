@@ -22,6 +22,6 @@ gtest_discover_tests(slurm_tests
   DISCOVERY_TIMEOUT 60)
 
 sph_add_test(slurm_parse_tests LABELS unit
-  SOURCES slurm_parse_test.cpp
+  SOURCES slurm_parse_test.cpp command_test.cpp
   LIBS sph_server
   TIMEOUT 60)

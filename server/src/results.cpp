@@ -20,7 +20,9 @@ bool is_result_path(std::string_view path) {
   while (start <= path.size()) {
     const std::size_t end = std::min(path.find('/', start), path.size());
     const std::string_view part = path.substr(start, end - start);
-    if (part.empty() || part == "." || part == "..") return false;
+    // Hidden files and folders are not results: "." and "..", and the executor's own files
+    // (a Slurm job's .slurm/).
+    if (part.empty() || part.front() == '.') return false;
     start = end + 1;
   }
   const std::string_view name = path.substr(path.rfind('/') + 1);

@@ -25,9 +25,12 @@ namespace {
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-constexpr char kEventLog[] = "events.ndjson";
-constexpr char kScript[] = "slurm-job.sh";
-constexpr char kRecord[] = "slurm.json";
+// The executor's own files, in a hidden folder of the job's (hidden files are no results).
+constexpr char kFolder[] = ".slurm";
+constexpr char kEventLog[] = ".slurm/events.ndjson";
+constexpr char kWorkerLog[] = ".slurm/worker.log";
+constexpr char kScript[] = ".slurm/job.sh";
+constexpr char kRecord[] = ".slurm/slurm.json";
 // The batch script's own marks in the event log, around each attempt's worker lines.
 constexpr std::string_view kAttemptMark = "slurm.attempt";  // {"job", "restarts", "node"}
 constexpr std::string_view kExitMark = "slurm.exit";        // {"job", "status"}
@@ -230,7 +233,7 @@ std::string SlurmExecutor::submit(const JobRecord& job, const std::filesystem::p
   const std::string script = fmt::format(
       "#!/bin/bash\n"
       "# {name} of sphd, as a Slurm batch job (written by sphd --executor slurm). sph-worker's\n"
-      "# stdout goes to {log}, which sphd follows; its log goes to worker.log.\n"
+      "# stdout goes to {log}, which sphd follows; its log goes to {wlog}.\n"
       "cd {dir} || exit 1\n"
       "restarts=${{SLURM_RESTART_COUNT:-0}}\n"
       "printf '\\n{{\"jsonrpc\":\"2.0\",\"method\":\"{attempt}\",\"params\":{{\"job\":\"%s\","
@@ -240,7 +243,7 @@ std::string SlurmExecutor::submit(const JobRecord& job, const std::filesystem::p
       "if [ \"$restarts\" -gt 0 ]; then resume=--resume; fi\n"
       "export MALLOC_ARENA_MAX=2\n"
       "{worker} --dir {dir} --threads {cpus} --checkpoint-interval {every} $resume "
-      ">>{log} 2>>worker.log &\n"
+      ">>{log} 2>>{wlog} &\n"
       "pid=$!\n"
       "# Slurm's SIGTERM (scancel, time limit, preemption) reaches the worker, which checkpoints.\n"
       "trap 'kill -TERM $pid 2>/dev/null' TERM\n"
@@ -248,12 +251,13 @@ std::string SlurmExecutor::submit(const JobRecord& job, const std::filesystem::p
       "printf '{{\"jsonrpc\":\"2.0\",\"method\":\"{exit}\",\"params\":{{\"job\":\"%s\","
       "\"status\":%d}}}}\\n' \"$SLURM_JOB_ID\" \"$status\" >>{log}\n"
       "exit $status\n",
-      fmt::arg("name", name), fmt::arg("log", kEventLog), fmt::arg("dir", quote(d.string())),
-      fmt::arg("attempt", kAttemptMark), fmt::arg("exit", kExitMark),
-      fmt::arg("resume", resume ? "--resume" : "''"),
+      fmt::arg("name", name), fmt::arg("log", kEventLog), fmt::arg("wlog", kWorkerLog),
+      fmt::arg("dir", quote(d.string())), fmt::arg("attempt", kAttemptMark),
+      fmt::arg("exit", kExitMark), fmt::arg("resume", resume ? "--resume" : "''"),
       fmt::arg("worker", quote(std::filesystem::absolute(options_.worker).string())),
       fmt::arg("cpus", std::max(1, options_.cpus)),
       fmt::arg("every", options_.checkpoint_interval_s));
+  std::filesystem::create_directories(d / kFolder);
   write_file_atomically(d / kScript, script, 0755);
 
   // Memory: the admission estimate of the case's peak, in MiB.
@@ -268,7 +272,7 @@ std::string SlurmExecutor::submit(const JobRecord& job, const std::filesystem::p
       "--parsable",
       "--job-name=" + name,
       "--chdir=" + d.string(),
-      "--output=" + (d / "slurm-%j.out").string(),
+      "--output=" + (d / kFolder / "slurm-%j.out").string(),
       "--open-mode=append",
       "--requeue",
       "--nodes=1",
@@ -319,6 +323,8 @@ Attempt SlurmExecutor::run(const JobRecord& job, const std::filesystem::path& di
   // The batch job to follow: the one recorded, unless this daemon saw it end; else one that
   // sbatch started for this folder before slurm.json was written; else a new one.
   FollowRecord rec;
+  std::error_code ec;
+  std::filesystem::create_directories(dir / kFolder, ec);
   const auto recorded = read_record(dir);
   bool attached = false;
   Clock::time_point submitted{};
@@ -506,15 +512,15 @@ Attempt SlurmExecutor::run(const JobRecord& job, const std::filesystem::path& di
     a.error = "time limit: " + slurm;
   } else if (state == "OUT_OF_MEMORY" || (exit_status && *exit_status == worker::kExitMemory)) {
     a.end = Attempt::End::kFailed;
-    a.error = "memory limit: " + slurm + tail_of(dir / "worker.log", 6);
+    a.error = "memory limit: " + slurm + tail_of(dir / kWorkerLog, 6);
   } else if (exit_status && *exit_status == worker::kExitUsage) {
     a.end = Attempt::End::kFailed;
-    a.error = "the worker refused the job:" + tail_of(dir / "worker.log", 6);
+    a.error = "the worker refused the job:" + tail_of(dir / kWorkerLog, 6);
   } else {
     // Preempted, node failure, killed, or gone without a word: another attempt resumes it.
     a.end = Attempt::End::kCrashed;
     a.error = slurm + (exit_status ? fmt::format(", worker status {}", *exit_status) : "") +
-              tail_of(dir / "worker.log", 6);
+              tail_of(dir / kWorkerLog, 6);
   }
   return a;
 }

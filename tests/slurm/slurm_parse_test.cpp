@@ -1,6 +1,8 @@
-// What the Slurm executor reads from squeue and scontrol (label unit: no Slurm needed).
+// What the Slurm executor reads from squeue and scontrol, and its files that are no results
+// (label unit: no Slurm needed).
 #include <gtest/gtest.h>
 
+#include "sph/server/results.hpp"
 #include "sph/server/slurm_executor.hpp"
 
 namespace sph::server {
@@ -29,6 +31,14 @@ TEST(SlurmParse, ScontrolRecord) {
   EXPECT_EQ(j->exit_code, "0:15");
   EXPECT_EQ(j->work_dir, "/data/jobs/job-7");
   EXPECT_FALSE(parse_scontrol("slurm_load_jobs error: Invalid job id specified\n"));
+}
+
+TEST(SlurmFiles, TheExecutorsHiddenFolderHoldsNoResults) {
+  EXPECT_FALSE(is_result_path(".slurm/events.ndjson"));
+  EXPECT_FALSE(is_result_path(".slurm/slurm.json"));
+  EXPECT_FALSE(is_result_path("snapshots/.hidden.h5"));
+  EXPECT_TRUE(is_result_path("snapshots/000001.h5"));
+  EXPECT_TRUE(is_result_path("summary.json"));
 }
 
 }  // namespace

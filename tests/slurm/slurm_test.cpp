@@ -93,6 +93,15 @@ std::vector<json> run_content(const std::vector<json>& events) {
   return out;
 }
 
+// The paths that result.list gives.
+std::vector<std::string> result_paths(RpcClient& c, const std::string& job) {
+  std::vector<std::string> paths;
+  for (const auto& f : c.result("result.list", {{"job_id", job}})["files"]) {
+    paths.push_back(f["path"].get<std::string>());
+  }
+  return paths;
+}
+
 // The job's Slurm batch job, from squeue once it is listed running.
 std::string running_batch_job(const std::string& job) {
   std::string id;
@@ -111,11 +120,13 @@ TEST(Slurm, TwoJobsStreamContiguouslyAndAsTheLocalExecutors) {
   const json c0 = taylor_green(0.05, 0.4);
   TempDir dir;
   std::vector<json> local;
+  std::vector<std::string> local_files;
   {
     SphdProcess sphd(dir.path() / "local");
     auto c = connect(sphd, dir.path() / "local");
     const auto job = submit(*c, c0);
     local = stream(*c, job);
+    local_files = result_paths(*c, job);
   }
   ASSERT_FALSE(local.empty());
   ASSERT_EQ(local.back()["state"], "succeeded");
@@ -143,7 +154,8 @@ TEST(Slurm, TwoJobsStreamContiguouslyAndAsTheLocalExecutors) {
     EXPECT_EQ(events.back()["state"], "succeeded");
     EXPECT_EQ(run_content(events), run_content(local))
         << "the same samples, snapshots and states as from the local executor";
-    const json record = json::parse(std::ifstream(data / "jobs" / j / "slurm.json"));
+    EXPECT_EQ(result_paths(*c, j), local_files) << "the same result files";
+    const json record = json::parse(std::ifstream(data / "jobs" / j / ".slurm" / "slurm.json"));
     EXPECT_FALSE(record["slurm_job"].get<std::string>().empty());
   }
 }
@@ -201,7 +213,8 @@ TEST(Slurm, ScontrolRequeueResumesTheJobFromItsCheckpoint) {
   const auto events = stream(*c, job);
   expect_contiguous(events);
   EXPECT_EQ(events.back()["state"], "cancelled");
-  const json record = json::parse(std::ifstream(dir.path() / "jobs" / job / "slurm.json"));
+  const json record =
+      json::parse(std::ifstream(dir.path() / "jobs" / job / ".slurm" / "slurm.json"));
   EXPECT_EQ(record["slurm_job"], batch);
   EXPECT_FALSE(record["requeues"].empty()) << record.dump();
 }
@@ -243,7 +256,8 @@ TEST(Slurm, SlurmdKilledMidJobRequeuesTheJobWhichResumesFromItsCheckpoint) {
   const auto events = stream(*c, job);
   expect_contiguous(events);
   EXPECT_EQ(events.back()["state"], "cancelled");
-  const json record = json::parse(std::ifstream(dir.path() / "jobs" / job / "slurm.json"));
+  const json record =
+      json::parse(std::ifstream(dir.path() / "jobs" / job / ".slurm" / "slurm.json"));
   EXPECT_EQ(record["slurm_job"], batch) << "the same batch job, requeued";
   EXPECT_FALSE(record["requeues"].empty()) << "sphd saw the requeue: " << record.dump();
   EXPECT_NE(sphd.output().find("Slurm requeued batch job " + batch), std::string::npos);
@@ -283,7 +297,7 @@ TEST(Slurm, SphdKilledMidJobReattachesWithoutASecondBatchJob) {
   EXPECT_LE(most, 1u) << "never a second batch job for the job";
   const json j = c->result("job.get", {{"job_id", job}});
   EXPECT_EQ(j["resumes"], 0) << "followed to its end, never restarted";
-  const json record = json::parse(std::ifstream(data / "jobs" / job / "slurm.json"));
+  const json record = json::parse(std::ifstream(data / "jobs" / job / ".slurm" / "slurm.json"));
   EXPECT_EQ(record["slurm_job"], batch);
   EXPECT_NE(sphd.output().find("re-attached to Slurm batch job " + batch), std::string::npos);
 }

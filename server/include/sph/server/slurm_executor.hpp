@@ -1,11 +1,13 @@
 // Runs each attempt as a Slurm batch job (sphd --executor slurm). The job's folder, on a file
-// system that the compute nodes share with sphd, is the transport both ways:
-//   slurm-job.sh    the batch script (sph-worker with the job's folder), submitted with
+// system that the compute nodes share with sphd, is the transport both ways; the executor's own
+// files are in its hidden .slurm/ (not results, so result.list is the local executor's):
+//   job.sh          the batch script (sph-worker with the job's folder), submitted with
 //                   `sbatch --parsable --requeue`, named after the job id, with its CPUs, memory
 //                   (the admission estimate) and time limit;
 //   events.ndjson   the worker's stdout, appended to by every attempt (a requeued batch job
 //                   too), each attempt's lines after a slurm.attempt mark and followed by a
-//                   slurm.exit mark; sphd follows it as the local executor reads the pipe;
+//                   slurm.exit mark; sphd follows it as the local executor reads the pipe
+//                   (the worker's stderr goes to worker.log, Slurm's output to slurm-ID.out);
 //   slurm.json      the Slurm job sphd follows, where its lines begin in events.ndjson and how
 //                   far they are recorded in the store: after a restart sphd re-attaches to that
 //                   batch job (or to one named after the job in the same folder, if sphd died

@@ -68,10 +68,14 @@ none_alive() {
   return 0
 }
 
-# A process and all its descendants, deepest first.
+# A process and all its descendants, deepest first (from /proc: procps may be missing).
 tree_pids() {
-  local c
-  for c in $(ps -o pid= --ppid "$1" 2>/dev/null); do tree_pids "$c"; done
+  local c stat
+  for stat in /proc/[0-9]*/stat; do
+    # Field 4 is the parent's pid; the command name (field 2) may hold spaces: cut after ')'.
+    c=$(sed -e 's/^.*) [A-Za-z] \([0-9]*\) .*$/\1/' "$stat" 2>/dev/null) || continue
+    [ "$c" = "$1" ] && tree_pids "$(basename "$(dirname "$stat")")"
+  done
   echo "$1"
 }
 

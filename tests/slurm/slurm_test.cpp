@@ -1,9 +1,10 @@
 // sphd --executor slurm against the one-node Slurm of scripts/slurm-local.sh (started and
 // stopped around these tests by the CTest fixture in CMakeLists.txt): two jobs with streams equal
 // to the local executor's, job.cancel reaching scancel, scancel from outside recorded as
-// cancelled, scontrol requeue and slurmd killed mid-job (Slurm requeues the batch job, which
-// resumes from its checkpoint), and sphd killed with -9 mid-job (it re-attaches; no second batch
-// job).
+// cancelled, a batch job that sbatch refuses (the job fails with Slurm's reason), scontrol
+// requeue and slurmd killed mid-job (Slurm requeues the batch job, which resumes from its
+// checkpoint), sphd killed with -9 mid-job (it re-attaches; no second batch job), and a job
+// cancelled before its re-attach (its batch job is cancelled too).
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -191,6 +192,20 @@ TEST(Slurm, ScancelFromOutsideIsRecordedAsCancelledWithTheReason) {
   EXPECT_NE(j.value("error", std::string()).find("cancelled in Slurm"), std::string::npos)
       << j.dump();
   EXPECT_NE(j.value("error", std::string()).find(batch), std::string::npos) << j.dump();
+}
+
+TEST(Slurm, ABatchJobThatSlurmRefusesFailsTheJobWithSbatchsReason) {
+  TempDir dir;
+  SphdProcess sphd(dir.path(), slurm_args({"--slurm-partition", "no-such-partition"}));
+  auto c = connect(sphd, dir.path());
+  const auto job = submit(*c, small_case());
+  const json j = wait_for_job(
+      *c, job, [](const json& r) { return r["state"] != "queued" && r["state"] != "running"; },
+      Seconds(60));
+  EXPECT_EQ(j["state"], "failed");
+  const auto error = j.value("error", std::string());
+  EXPECT_NE(error.find("sbatch refused the job"), std::string::npos) << error;
+  EXPECT_NE(error.find("partition"), std::string::npos) << "Slurm's own reason: " << error;
 }
 
 // An administrator's requeue: the batch job stops (SIGTERM: the worker checkpoints), waits in

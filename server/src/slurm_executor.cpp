@@ -34,6 +34,7 @@ constexpr char kRecord[] = ".slurm/slurm.json";
 // The batch script's own marks in the event log, around each attempt's worker lines.
 constexpr std::string_view kAttemptMark = "slurm.attempt";  // {"job", "restarts", "node"}
 constexpr std::string_view kExitMark = "slurm.exit";        // {"job", "status"}
+constexpr int kLastLineWaitS = 10;
 
 // Single quotes for bash.
 std::string quote(const std::string& s) {
@@ -485,10 +486,16 @@ Attempt SlurmExecutor::run(const JobRecord& job, const std::filesystem::path& di
 
   // The batch job has left the queue: the rest of its lines, then its end.
   drain();
-  save(true);
   ended();
   const auto info = finished_job(rec.slurm_job);
   const std::string state = info ? info->state : "UNKNOWN";
+  // A shared file system may show the last lines a little after the batch job ends (NFS caches
+  // file sizes for seconds): a batch job that completed gets that long to show its last line.
+  for (int i = 0; i < kLastLineWaitS && state == "COMPLETED" && !lines.reported_end(); ++i) {
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+    drain();
+  }
+  save(true);
   const std::string reason = info && info->reason != "None" ? ", reason " + info->reason : "";
   const std::string slurm = fmt::format("Slurm batch job {} ended {}{}", rec.slurm_job, state,
                                         reason + (info ? ", exit code " + info->exit_code : ""));

@@ -19,6 +19,7 @@ add_library(sph_solver
   src/initial_particles.cpp
   src/integration.cpp
   src/json_reader.cpp
+  src/midline_motion.cpp
   src/momentum.cpp
   src/neighbour_search.cpp
   src/open_boundary.cpp

@@ -238,10 +238,19 @@ RigidState rigid_state(const MotionSpec& m, const Vec& position0, double angle0,
 Bodies::Bodies(const Scene& scene) : specs_(scene.input.bodies), inflow_(scene.input.inflow) {
   for (const BodySpec& b : specs_) {
     geometry_.push_back(make_body_geometry(b));
+    deforming_.emplace_back();
+    if (b.motion.type == MotionType::kMidlineWave) {
+      const auto& shape = dynamic_cast<const Polygon&>(*geometry_.back());
+      auto wave = std::make_shared<MidlineWave>(b.motion, b.chord, shape.position(), shape.angle(),
+                                                scene.input.reference.velocity);
+      deforming_.back() = std::make_shared<DeformingBody>(shape, std::move(wave));
+      geometry_.back() = deforming_.back();
+    }
     position0_.push_back(geometry_.back()->position());
     angle0_.push_back(geometry_.back()->angle());
   }
   first_ghost_.assign(specs_.size() + 1, 0);
+  area_drift_max_.assign(specs_.size(), 0.0);
 }
 
 void Bodies::initialise(Particles& particles, const Scene&, const Physics&) {
@@ -305,6 +314,23 @@ void Bodies::place(std::size_t b, const RigidState& s, StageContext& ctx) {
   }
 }
 
+void Bodies::deform(std::size_t b, DeformingBody& body, StageContext& ctx) {
+  body.deform(ctx.t);
+  area_drift_max_[b] =
+      std::max(area_drift_max_[b], std::abs(body.area() / body.initial_area() - 1.0));
+  auto& ghosts = ghosts_->ghosts();
+  Particles& p = ctx.particles;
+  const std::size_t k0 = first_ghost_[b], k1 = first_ghost_[b + 1];
+  const std::size_t base = first_ghost_.front();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = k0; k < k1; ++k) {
+    ghosts[k] = moved_ghost(body.wave(), ghosts0_[k - base], ctx.t);
+    const std::size_t i = ghosts_->particle_index(ctx.rows, k);
+    p.r[0][i] = ghosts[k].position[0];
+    p.r[1][i] = ghosts[k].position[1];
+  }
+}
+
 void Bodies::before_rates(StageContext& ctx) {
   if (!ghosts_) return;
   // The start-up force of an open channel, in the pressure condition of every body.
@@ -314,6 +340,10 @@ void Bodies::before_rates(StageContext& ctx) {
     surface.velocity = Vec::Zero();  // the body's velocity is per ghost (GhostPoint::velocity)
     surface.acceleration = -frame;
     if (specs_[b].motion.type == MotionType::kFixed) continue;
+    if (deforming_[b]) {
+      deform(b, *deforming_[b], ctx);
+      continue;
+    }
     place(b, rigid_state(specs_[b].motion, position0_[b], angle0_[b], ctx.t), ctx);
   }
 }
@@ -327,6 +357,12 @@ void Bodies::add_to_summary(nlohmann::json& summary) const {
                     {"position", {geometry_[b]->position()[0], geometry_[b]->position()[1]}},
                     {"angle", geometry_[b]->angle()},
                     {"bounds", {box.min[0], box.min[1], box.max[0], box.max[1]}}});
+    if (deforming_[b]) {
+      // The enclosed area and its largest relative drift so far (midline_motion.hpp).
+      list.back()["area"] = deforming_[b]->area();
+      list.back()["area_initial"] = deforming_[b]->initial_area();
+      list.back()["area_drift_max"] = area_drift_max_[b];
+    }
   }
   summary["diagnostics"]["removed_inside_bodies"] = removed_;
 }

@@ -1,6 +1,7 @@
 #include "sph/case.hpp"
 
 #include "sph/json_reader.hpp"
+#include "sph/midline_motion.hpp"
 
 #include <cmath>
 #include <limits>
@@ -192,10 +193,39 @@ std::vector<ProbeSpec> read_probes(const nlohmann::json& v, const std::string& p
   return probes;
 }
 
+// The keys of a midline wave (midline_motion.hpp); its checks that need the body come later.
+void read_midline_wave(JsonReader& r, MotionSpec& m) {
+  m.type = MotionType::kMidlineWave;
+  if (r.has("amplitude")) {
+    const auto& a = r.value("amplitude");
+    const std::string path = r.path_of("amplitude");
+    if (!a.is_array() || a.size() != 3) {
+      throw CaseError(path, "must be the three coefficients [C0, C1, C2] of A(x_m)");
+    }
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (!a[k].is_number() || !std::isfinite(a[k].get<double>())) {
+        throw CaseError(path + "/" + std::to_string(k), "must be a finite number");
+      }
+      m.amplitude[k] = a[k].get<double>();
+    }
+  }
+  m.phase_speed = r.number("phase_speed", m.phase_speed);
+  r.require(m.phase_speed > 0, "phase_speed", "must be > 0 (the wave runs from head to tail)");
+  m.phase = r.number("phase", 0.0);
+  m.velocity = r.vector("velocity", Vec::Zero());
+  if (r.has("duration")) {
+    throw CaseError(r.path_of("duration"),
+                    "a midline wave does not stop; a duration is for the rigid motions");
+  }
+}
+
 MotionSpec read_motion(JsonReader r) {
   MotionSpec m;
-  const std::string type = r.choice("type", {"fixed", "translating", "rotating"}, "fixed");
-  if (type == "translating") {
+  const std::string type =
+      r.choice("type", {"fixed", "translating", "rotating", "midline_wave"}, "fixed");
+  if (type == "midline_wave") {
+    read_midline_wave(r, m);
+  } else if (type == "translating") {
     m.type = MotionType::kTranslating;
     m.velocity = r.vector("velocity");
   } else if (type == "rotating") {
@@ -208,7 +238,7 @@ MotionSpec read_motion(JsonReader r) {
     r.require(m.start >= 0, "start", "must be >= 0");
     m.ramp_time = r.number("ramp_time", 0.0);
     r.require(m.ramp_time >= 0, "ramp_time", "must be >= 0");
-    m.duration = r.optional_number("duration");
+    if (m.type != MotionType::kMidlineWave) m.duration = r.optional_number("duration");
     if (m.duration) {
       r.require(*m.duration >= m.ramp_time, "duration", "must be at least the ramp time");
     }
@@ -329,6 +359,11 @@ std::vector<BodySpec> read_bodies(const nlohmann::json& v, const std::string& pa
                       ? WallCondition::kFreeSlip
                       : WallCondition::kNoSlip;
     if (auto m = r.optional_object("motion")) b.motion = read_motion(*m);
+    if (b.motion.type == MotionType::kMidlineWave) {
+      check_midline_wave(b, r.path_of("motion"));
+      hi[1] += b.chord * midline_reach(b.motion);  // the widest sweep of the midline
+      lo[1] -= b.chord * midline_reach(b.motion);
+    }
     r.finish();
     for (int d = 0; d < kDim; ++d) {
       if (lo[d] <= domain.min[d] || hi[d] >= domain.max[d]) {

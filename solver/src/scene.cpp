@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "sph/case_error.hpp"
+#include "sph/midline_motion.hpp"
 
 namespace sph {
 namespace {
@@ -102,6 +103,9 @@ Scene make_scene(const Case& c) {
     const Vec axis = m.centre.value_or(b.centre);
     s.u_max = std::max(s.u_max,
                        m.velocity.norm() + std::abs(m.omega) * ((axis - b.centre).norm() + reach));
+    if (m.type == MotionType::kMidlineWave) {
+      s.u_max = std::max(s.u_max, midline_peak_speed(m, c.reference.velocity));
+    }
   }
   const double g = s.body_force.norm();
   // Gravity along a periodic axis drives a flow (a channel) and has no hydrostatic state.

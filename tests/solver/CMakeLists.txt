@@ -35,6 +35,10 @@ sph_add_test(body_tests LABELS unit
   SOURCES body_geometry_test.cpp
   LIBS sph_solver)
 
+sph_add_test(midline_motion_tests LABELS unit
+  SOURCES midline_motion_test.cpp
+  LIBS sph_solver)
+
 sph_add_test(open_channel_tests LABELS physics
   SOURCES open_channel_test.cpp
   LIBS sph_solver)

@@ -23,8 +23,9 @@
 // which the ghost boundary uses in its velocity mirror and pressure condition
 // p_g = p_I + ρ0 (f - a_w)·(r_g - r_I). The start-up body force of an open channel
 // (open_boundary.hpp) enters that condition as f: the module sets it in the surfaces'
-// acceleration (a_w - f is what the condition needs). A deforming body follows the same path
-// with a pose per ghost.
+// acceleration (a_w - f is what the condition needs). A deforming body (a midline wave,
+// midline_motion.hpp) follows the same path with a map per ghost: its geometry is a
+// DeformingBody, re-placed at every stage, and its ghosts move with the wave's map.
 //
 // At assembly the module removes the fluid particles inside the bodies (d(x) < 0).
 #pragma once
@@ -34,6 +35,7 @@
 
 #include "sph/body_geometry.hpp"
 #include "sph/ghost_boundary.hpp"
+#include "sph/midline_motion.hpp"
 #include "sph/module.hpp"
 
 namespace sph {
@@ -116,9 +118,12 @@ class Bodies final : public Module {
 
  private:
   void place(std::size_t b, const RigidState& s, StageContext& ctx);
+  void deform(std::size_t b, DeformingBody& body, StageContext& ctx);
 
   std::vector<BodySpec> specs_;
   std::vector<std::shared_ptr<BodyGeometry>> geometry_;
+  std::vector<std::shared_ptr<DeformingBody>> deforming_;  // null for a rigid body
+  std::vector<double> area_drift_max_;                     // |A(t)/A(0) - 1|, deforming bodies
   std::vector<Vec> position0_;
   std::vector<double> angle0_;
   std::optional<InflowSpec> inflow_;

@@ -115,12 +115,20 @@ struct ProbeSpec {
 // about `centre`, both times an envelope s(t) that rises smoothly from 0 to 1 over `ramp_time`
 // from `start` and, when `duration` is set, falls back to 0 over `ramp_time` from start +
 // duration (a pulse: the rotation that triggers the shedding of a cylinder's wake).
-enum class MotionType { kFixed, kTranslating, kRotating };
+// A NACA body can instead deform (midline_motion.hpp): a wave travels along its midline,
+// y_m = A(x_m) cos(2π(x_m - c t) + φ), A = C0 + C1 x_m + C2 x_m², in units of its chord and of
+// the reference velocity, its amplitude ramped in by the same envelope (without a duration).
+enum class MotionType { kFixed, kTranslating, kRotating, kMidlineWave };
 struct MotionSpec {
   MotionType type = MotionType::kFixed;
   Vec velocity = Vec::Zero();  // kTranslating
   double omega = 0.0;          // kRotating: angular velocity, counter-clockwise [rad per time]
   std::optional<Vec> centre;   // kRotating: the axis; default: the body's reference point
+  // kMidlineWave: C0, C1, C2 [chord] (the saithe of Videler 1993), c [reference
+  // velocity], φ [rad].
+  std::array<double, 3> amplitude{0.02, -0.0825, 0.1625};
+  double phase_speed = 2.0;
+  double phase = 0.0;
   double start = 0.0;
   double ramp_time = 0.0;
   std::optional<double> duration;

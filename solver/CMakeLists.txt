@@ -13,6 +13,7 @@ add_library(sph_solver
   src/diagnostics.cpp
   src/forces.cpp
   src/free_surface.cpp
+  src/ftle.cpp
   src/ghost_boundary.cpp
   src/gravity.cpp
   src/hdf5_io.cpp
@@ -44,3 +45,10 @@ target_link_libraries(sph_solver
 add_executable(sph-run apps/sph_run.cpp apps/progress_printer.cpp)
 target_link_libraries(sph-run PRIVATE sph_solver sph_text sph_version sph_warnings CLI11::CLI11
   spdlog::spdlog)
+
+# sph-ftle: the FTLE field (Lagrangian coherent structures) of a run's snapshots (ftle.hpp).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+add_executable(sph-ftle apps/sph_ftle.cpp)
+target_link_libraries(sph-ftle PRIVATE sph_solver sph_json_paths sph_warnings CLI11::CLI11
+  spdlog::spdlog PkgConfig::CAIRO)

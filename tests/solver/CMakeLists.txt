@@ -46,3 +46,7 @@ sph_add_test(open_channel_tests LABELS physics
 sph_add_test(tic_stability_tests LABELS physics
   SOURCES tic_stability_test.cpp
   LIBS sph_solver)
+
+sph_add_test(ftle_tests LABELS unit
+  SOURCES ftle_test.cpp
+  LIBS sph_solver)

@@ -27,3 +27,8 @@ target_link_libraries(bench-cylinder PRIVATE sph_solver sph_bench sph_warnings C
 # measure over time and pictures coloured by vorticity.
 add_executable(bench-naca-tic naca_tic_bench.cpp)
 target_link_libraries(bench-naca-tic PRIVATE sph_solver sph_bench sph_warnings CLI11::CLI11)
+
+# The seed's swimming NACA0012 at Re = 5000 (deforming body): C_D and C_L over the periods, the
+# pressure's share of the thrust along both sides, pressure and vorticity pictures.
+add_executable(bench-swimming-foil swimming_foil_bench.cpp)
+target_link_libraries(bench-swimming-foil PRIVATE sph_solver sph_bench sph_warnings CLI11::CLI11)

@@ -31,9 +31,13 @@ void colour(double s, double& r, double& g, double& b) {
 }
 
 // The field as an image, one pixel block per grid point, y upwards, coloured from 0 to the 99th
-// percentile of σ.
+// percentile of σ, grey where there is none.
 void write_png(const sph::FtleField& f, const fs::path& path) {
-  std::vector<double> sorted = f.sigma;
+  std::vector<double> sorted;
+  for (double v : f.sigma) {
+    if (std::isfinite(v)) sorted.push_back(v);
+  }
+  if (sorted.empty()) throw std::runtime_error("no tracer was seeded in the flow");
   std::sort(sorted.begin(), sorted.end());
   const double hi = std::max(1e-12, sorted[static_cast<std::size_t>(0.99 * (sorted.size() - 1))]);
   const int scale = std::max(1, 800 / f.grid.nx);
@@ -42,8 +46,8 @@ void write_png(const sph::FtleField& f, const fs::path& path) {
   cairo_t* cr = cairo_create(surface);
   for (int j = 0; j < f.grid.ny; ++j) {
     for (int i = 0; i < f.grid.nx; ++i) {
-      double r, g, b;
-      colour(f.at(i, j) / hi, r, g, b);
+      double r = 0.3, g = 0.3, b = 0.3;  // grey: no tracer in the flow (a body)
+      if (std::isfinite(f.at(i, j))) colour(f.at(i, j) / hi, r, g, b);
       cairo_set_source_rgb(cr, r, g, b);
       cairo_rectangle(cr, i * scale, (f.grid.ny - 1 - j) * scale, scale, scale);
       cairo_fill(cr);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <unordered_map>
@@ -80,36 +81,52 @@ double SnapshotVelocity::last_time() const {
   return frames_.back()->t;
 }
 
-Vec SnapshotVelocity::at(const Vec& x, double t) const {
+Vec SnapshotVelocity::sample(const Frame& f, const Vec& x, double& shepard) const {
   const WendlandC2 kernel(0.5 * support_);
-  const auto sample = [&](const Frame& f) {
-    const long ci = f.index(x[0]), cj = f.index(x[1]);
-    double w = 0.0;
-    Vec u = Vec::Zero();
-    for (long j = cj - 1; j <= cj + 1; ++j) {
-      for (long i = ci - 1; i <= ci + 1; ++i) {
-        auto it = f.cells.find(Frame::key(i, j));
-        if (it == f.cells.end()) continue;
-        for (std::uint32_t k : it->second) {
-          const double r = (f.x[k] - x).norm();
-          if (r >= support_) continue;
-          const double wk = kernel.w(r) * f.volume[k];
-          w += wk;
-          u += wk * f.u[k];
-        }
+  const long ci = f.index(x[0]), cj = f.index(x[1]);
+  double w = 0.0;
+  Vec u = Vec::Zero();
+  for (long j = cj - 1; j <= cj + 1; ++j) {
+    for (long i = ci - 1; i <= ci + 1; ++i) {
+      auto it = f.cells.find(Frame::key(i, j));
+      if (it == f.cells.end()) continue;
+      for (std::uint32_t k : it->second) {
+        const double r = (f.x[k] - x).norm();
+        if (r >= support_) continue;
+        const double wk = kernel.w(r) * f.volume[k];
+        w += wk;
+        u += wk * f.u[k];
       }
     }
-    // Shepard's mean; nothing where no fluid is near (inside a body, outside the domain).
-    return w > 1e-12 ? Vec(u / w) : Vec(Vec::Zero());
-  };
+  }
+  shepard = w;
+  // Shepard's mean; nothing where no fluid is near (inside a body, outside the domain).
+  return w > 1e-12 ? Vec(u / w) : Vec(Vec::Zero());
+}
+
+const SnapshotVelocity::Frame& SnapshotVelocity::nearest(double t) const {
+  const auto it = std::min_element(
+      frames_.begin(), frames_.end(),
+      [&](const auto& a, const auto& b) { return std::abs(a->t - t) < std::abs(b->t - t); });
+  return **it;
+}
+
+bool SnapshotVelocity::covers(const Vec& x, double t) const {
+  double shepard = 0.0;
+  sample(nearest(t), x, shepard);
+  return shepard >= 0.5;
+}
+
+Vec SnapshotVelocity::at(const Vec& x, double t) const {
+  double shepard = 0.0;
   const auto after = std::lower_bound(frames_.begin(), frames_.end(), t,
                                       [](const auto& f, double v) { return f->t < v; });
-  if (after == frames_.begin()) return sample(*frames_.front());
-  if (after == frames_.end()) return sample(*frames_.back());
+  if (after == frames_.begin()) return sample(*frames_.front(), x, shepard);
+  if (after == frames_.end()) return sample(*frames_.back(), x, shepard);
   const Frame& b = **after;
   const Frame& a = **(after - 1);
   const double s = (t - a.t) / (b.t - a.t);
-  return (1.0 - s) * sample(a) + s * sample(b);
+  return (1.0 - s) * sample(a, x, shepard) + s * sample(b, x, shepard);
 }
 
 FtleField compute_ftle(const VelocityField& field, const FtleGrid& grid, double t0, double window,
@@ -135,6 +152,12 @@ FtleField compute_ftle(const VelocityField& field, const FtleGrid& grid, double 
     }
     end[k] = x;
   }
+  std::vector<std::uint8_t> seeded(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const int i = static_cast<int>(k % static_cast<std::size_t>(grid.nx));
+    const int j = static_cast<int>(k / static_cast<std::size_t>(grid.nx));
+    seeded[k] = field.covers(Vec(grid.x(i), grid.y(j)), t0) ? 1 : 0;
+  }
   FtleField out;
   out.grid = grid;
   out.t0 = t0;
@@ -145,6 +168,11 @@ FtleField compute_ftle(const VelocityField& field, const FtleGrid& grid, double 
     for (int i = 0; i < grid.nx; ++i) {
       const int i0 = std::max(i - 1, 0), i1 = std::min(i + 1, grid.nx - 1);
       const int j0 = std::max(j - 1, 0), j1 = std::min(j + 1, grid.ny - 1);
+      if (!seeded[idx(i, j)] || !seeded[idx(i0, j)] || !seeded[idx(i1, j)] || !seeded[idx(i, j0)] ||
+          !seeded[idx(i, j1)]) {
+        out.sigma[idx(i, j)] = std::numeric_limits<double>::quiet_NaN();
+        continue;
+      }
       Mat f;
       f.col(0) = (end[idx(i1, j)] - end[idx(i0, j)]) / (grid.x(i1) - grid.x(i0));
       f.col(1) = (end[idx(i, j1)] - end[idx(i, j0)]) / (grid.y(j1) - grid.y(j0));

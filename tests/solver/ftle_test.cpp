@@ -12,6 +12,9 @@
 #include <string>
 
 #include "sph/ftle.hpp"
+#include "sph/particles.hpp"
+#include "sph/physics.hpp"
+#include "sph/snapshot_writer.hpp"
 #include "test_cases.hpp"
 
 namespace sph {
@@ -101,6 +104,62 @@ TEST(Ftle, WritesAnHdf5FieldWithAnXdmfSidecar) {
   const std::string xml((std::istreambuf_iterator<char>(x)), std::istreambuf_iterator<char>());
   EXPECT_NE(xml.find("3DCoRectMesh\" Dimensions=\"1 11 21\""), std::string::npos) << xml;
   EXPECT_NE(xml.find("ftle.h5:/ftle"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+// A lattice of fluid particles of spacing dx on [0, 1]² moving with u = a + Ω × r, with a hole
+// (no particles) of radius 0.15 about (0.5, 0.5), written as a run's snapshot at time t.
+std::filesystem::path write_lattice(const std::filesystem::path& dir, int index, double t,
+                                    const Vec& a, double omega) {
+  const double dx = 0.02;
+  Particles p;
+  for (double y = 0.5 * dx; y < 1.0; y += dx) {
+    for (double x = 0.5 * dx; x < 1.0; x += dx) {
+      const Vec r(x, y);
+      if ((r - Vec(0.5, 0.5)).norm() < 0.15) continue;
+      p.add(r, a + omega * Vec(-r[1], r[0]), 1.0, dx * dx, Kind::kFluid);
+    }
+  }
+  Physics physics;
+  SnapshotWriter w(dir);
+  return w.write(index, t, index, p, physics, {});
+}
+
+TEST(Ftle, TheSnapshotVelocityIsTheFluidsInSpaceAndLinearInTime) {
+  const auto dir = test::fresh_dir("ftle_snapshots");
+  const auto f0 = write_lattice(dir, 0, 1.0, Vec(0.2, -0.1), 0.5);
+  const auto f1 = write_lattice(dir, 1, 2.0, Vec(0.6, 0.3), 0.5);
+  const SnapshotVelocity field({f1, f0}, 0.08);  // any order
+  EXPECT_EQ(field.first_time(), 1.0);
+  EXPECT_EQ(field.last_time(), 2.0);
+  for (const Vec& x : {Vec(0.2, 0.3), Vec(0.81, 0.66), Vec(0.5, 0.13)}) {
+    // A linear field on a full, regular support, at a node or a midpoint of the lattice along
+    // each axis: by symmetry the Shepard mean is exact.
+    const Vec rot = 0.5 * Vec(-x[1], x[0]);
+    EXPECT_NEAR((field.at(x, 1.0) - (Vec(0.2, -0.1) + rot)).norm(), 0.0, 1e-9) << x.transpose();
+    EXPECT_NEAR((field.at(x, 1.25) - (Vec(0.3, 0.0) + rot)).norm(), 0.0, 1e-9) << x.transpose();
+    EXPECT_TRUE(field.covers(x, 1.5));
+  }
+  {
+    const Vec x(0.2137, 0.3311);  // anywhere: within the lattice's small first moment
+    const Vec exact = Vec(0.2, -0.1) + 0.5 * Vec(-x[1], x[0]);
+    EXPECT_LT((field.at(x, 1.0) - exact).norm(), 1e-5);
+  }
+  // In the hole (a body) no fluid: the tracer stands, and is not seeded there.
+  EXPECT_EQ(field.at(Vec(0.5, 0.5), 1.5), Vec::Zero());
+  EXPECT_FALSE(field.covers(Vec(0.5, 0.5), 1.5));
+  EXPECT_FALSE(field.covers(Vec(1.5, 0.5), 1.5));
+  // A grid over the hole: no σ inside it nor next to it, finite elsewhere.
+  FtleGrid grid;
+  grid.min = Vec(0.1, 0.1);
+  grid.max = Vec(0.9, 0.9);
+  grid.nx = grid.ny = 17;
+  const FtleField f = compute_ftle(field, grid, 1.0, 0.2, 10);
+  EXPECT_TRUE(std::isnan(f.at(8, 8)));
+  EXPECT_TRUE(std::isfinite(f.at(1, 1)));
+  // A rigid rotation and translation does not stretch: σ = 0 away from the hole, to within
+  // what the Shepard error (< 1e-5 U) does to the flow map's differences over 2 x 0.05 in T.
+  EXPECT_NEAR(f.at(1, 1), 0.0, 1e-4);
   std::filesystem::remove_all(dir);
 }
 

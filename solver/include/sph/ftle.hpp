@@ -10,7 +10,8 @@
 // and the grid can be finer than the particles where the ridges are; the tracers' velocity
 // comes from the stored snapshots (Shepard-weighted Wendland mean of the fluid particles
 // around the tracer, linear in time between the two bracketing snapshots). A tracer where no
-// fluid is (inside a body) stands still.
+// fluid is (inside a body) stands still; a tracer seeded there has no σ (NaN), nor have its
+// grid neighbours, whose differences would reach it.
 // Output: HDF5 (`/ftle` ny x nx, `/x`, `/y`, attributes t0, T) with an XDMF sidecar (a 2-D
 // CoRectMesh) that ParaView opens.
 #pragma once
@@ -28,6 +29,8 @@ class VelocityField {
  public:
   virtual ~VelocityField() = default;
   virtual Vec at(const Vec& x, double t) const = 0;
+  // Whether x is in the flow at time t (not inside a body): tracers seeded elsewhere get no σ.
+  virtual bool covers(const Vec& /*x*/, double /*t*/) const { return true; }
 };
 
 // The double gyre of Shadden et al. (2005) on [0, 2] x [0, 1]:
@@ -49,11 +52,16 @@ class SnapshotVelocity final : public VelocityField {
   SnapshotVelocity(const std::vector<std::filesystem::path>& files, double support);
   ~SnapshotVelocity() override;
   Vec at(const Vec& x, double t) const override;
+  // Where the fluid's Shepard sum Σ W V reaches half a full support's.
+  bool covers(const Vec& x, double t) const override;
   double first_time() const;
   double last_time() const;
 
  private:
   struct Frame;
+  // The Shepard mean of the fluid velocity at x in frame f, and the Shepard sum.
+  Vec sample(const Frame& f, const Vec& x, double& shepard) const;
+  const Frame& nearest(double t) const;
   std::vector<std::unique_ptr<Frame>> frames_;
   double support_;
 };
@@ -68,7 +76,7 @@ struct FtleGrid {
 struct FtleField {
   FtleGrid grid;
   double t0 = 0.0, window = 0.0;
-  std::vector<double> sigma;  // ny rows of nx values
+  std::vector<double> sigma;  // ny rows of nx values; NaN where the tracers were not in the flow
   double at(int i, int j) const { return sigma[static_cast<std::size_t>(j * grid.nx + i)]; }
 };
 

@@ -5,7 +5,7 @@
 include(GNUInstallDirs)
 
 # sphd runs each job in sph-worker, which it looks for beside itself.
-install(TARGETS sphd sph-worker sphctl sph-run RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS sphd sph-worker sphctl sph-run sph-ftle RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/cases/ DESTINATION ${CMAKE_INSTALL_DATADIR}/sph/cases)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/reference/ DESTINATION ${CMAKE_INSTALL_DATADIR}/sph/reference)
 install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/LICENSE

@@ -50,5 +50,5 @@ target_link_libraries(sph-run PRIVATE sph_solver sph_text sph_version sph_warnin
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 add_executable(sph-ftle apps/sph_ftle.cpp)
-target_link_libraries(sph-ftle PRIVATE sph_solver sph_json_paths sph_warnings CLI11::CLI11
+target_link_libraries(sph-ftle PRIVATE sph_solver sph_json_paths sph_version sph_warnings CLI11::CLI11
   spdlog::spdlog PkgConfig::CAIRO)

@@ -17,6 +17,7 @@
 
 #include "sph/ftle.hpp"
 #include "sph/json_file.hpp"
+#include "sph/version.hpp"
 
 namespace {
 
@@ -68,6 +69,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "The FTLE field (Lagrangian coherent structures) of a run's snapshots or of the "
       "double gyre, as DIR/ftle.h5 (+ .xdmf) and DIR/ftle.png."};
+  app.set_version_flag("--version", std::string("sph-ftle ") + sph::kVersion);
   std::string run_dir, out;
   bool gyre = false;
   double epsilon = 0.1, t0 = 0.0, window = 0.0;
@@ -121,7 +123,8 @@ int main(int argc, char** argv) {
     spdlog::info("FTLE over {} x {} tracers, t0 = {}, T = {}: {}/ftle.h5, ftle.xdmf, ftle.png",
                  g.nx, g.ny, t0, window, out);
   } catch (const CLI::Error& e) {
-    return app.exit(e);
+    app.exit(e);
+    return 2;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 1;

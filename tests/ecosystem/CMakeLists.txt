@@ -33,3 +33,15 @@ add_test(NAME ecosystem.meshio
     ${CMAKE_CURRENT_SOURCE_DIR}/meshio_check.py ${ECO_DIR}/snapshots/snapshots.xmf)
 set_tests_properties(ecosystem.meshio PROPERTIES
   LABELS ecosystem FIXTURES_REQUIRED ecosystem_run SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The FTLE field of sph-ftle (double gyre) opened by ParaView's XDMF reader.
+add_test(NAME ecosystem.ftle
+  COMMAND $<TARGET_FILE:sph-ftle> --double-gyre --epsilon 0.1 --t0 0 --window 15 --grid 200 100
+    --out ${CMAKE_CURRENT_BINARY_DIR}/ftle)
+set_tests_properties(ecosystem.ftle PROPERTIES
+  LABELS ecosystem FIXTURES_SETUP ecosystem_ftle TIMEOUT 300)
+add_test(NAME ecosystem.paraview_ftle
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paraview.sh ${CMAKE_CURRENT_SOURCE_DIR}/paraview_ftle_check.py
+    ${CMAKE_CURRENT_BINARY_DIR}/ftle/ftle.xdmf)
+set_tests_properties(ecosystem.paraview_ftle PROPERTIES
+  LABELS ecosystem FIXTURES_REQUIRED ecosystem_ftle SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -289,6 +289,10 @@ void swim_in_a_closed_box(bool shifting, double volume_tolerance) {
   }
   EXPECT_GT(body->time(), 0.99);
   EXPECT_GT(largest_area_change, 5e-3 * a0);  // the profile did deform
+  // The summary reports the drift, its largest over every stage (so at least the steps').
+  const double reported = sim.summary()["bodies"][0]["area_drift_max"].get<double>();
+  EXPECT_GE(reported, largest_area_change / a0 - 1e-12);
+  EXPECT_LT(reported, 1.05 * largest_area_change / a0);
   std::printf("shifting %d: area change up to %.3g, volume balance within %.3g of the volume\n",
               shifting, largest_area_change, worst_balance);
   if (volume_tolerance > 0) {

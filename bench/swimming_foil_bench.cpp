@@ -1,14 +1,17 @@
 // The seed's deforming body (Sun et al., §III-C, figs. 8, 10, 11): the swimming NACA0012 at
 // Re = 5000. Runs the case, then writes
 //   fish_coefficients.csv/.png   C_D and C_L over the periods (fig. 10), and prints the mean C_D
-//                                over the whole periods after the ramps (negative: thrust);
+//                                over the whole periods after the ramps (negative: thrust), and
+//                                with --baseline the same for the profile held fixed (at a
+//                                coarse uniform resolution a fixed NACA0012 shows C_D < 0 too:
+//                                README, known limitations);
 //   fish_fxp.csv/.png            the pressure's share of the thrust along the upper and the
 //                                lower side at t/T = 0 of the last period, f_xp = C_p n_x against
 //                                x (fig. 11; n the outward normal, f_xp in units of ½ ρ U²);
 //   fish_{pressure,vorticity}_{0,25,50,75}.png  the fluid coloured by C_p and by ω L/U at t/T =
 //                                0, 0.25, 0.5, 0.75 of the last period (fig. 8).
 // The case's snapshots must fall on quarter periods (output.snapshot_every = T/4).
-//   bench-swimming-foil [--case FILE] [--out DIR] [--set KEY=VALUE ...] [--threads N]
+//   bench-swimming-foil [--case FILE] [--out DIR] [--set KEY=VALUE ...] [--threads N] [--baseline]
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
@@ -94,7 +97,9 @@ int main(int argc, char** argv) {
   std::string case_path = "cases/fish_naca0012_re5000.json";
   std::vector<std::string> sets;
   int threads = 2;
+  bool baseline = false;
   app.add_option("--out", out, "Folder for the CSV files and pictures");
+  app.add_flag("--baseline", baseline, "Also run the profile held fixed, for its mean C_D");
   app.add_option("--case", case_path, "The swimming-foil case");
   app.add_option("--set", sets, "KEY=VALUE overrides of the case");
   app.add_option("--threads", threads, "OpenMP threads");
@@ -198,12 +203,35 @@ int main(int argc, char** argv) {
               fs::path(out) / fmt::format("fish_vorticity_{}.png", q * 25));
     }
 
+    // The same flow past the profile held fixed: its mean C_D over the same window.
+    std::string fixed_cd = "-";
+    if (baseline) {
+      nlohmann::json fixed = doc;
+      fixed["bodies"][0].erase("motion");
+      sph::RunOptions fo;
+      fo.out_dir = fs::path(out) / "fish_fixed_run";
+      fo.threads = threads;
+      fs::remove_all(fo.out_dir);
+      sph::Simulation fsim = sph::assemble(sph::make_scene(sph::Case::from_json(fixed)), fo);
+      Coefficients fc;
+      sph::RunControl fcontrol;
+      fsim.run(fc, fcontrol);
+      double sum = 0.0;
+      int count = 0;
+      for (std::size_t k = 0; k < fc.t.size(); ++k) {
+        if (fc.t[k] > from + 1e-9 && fc.t[k] <= to + 1e-9) {
+          sum += fc.cd[k];
+          ++count;
+        }
+      }
+      if (count) fixed_cd = sph::bench::Table::number(sum / count);
+    }
     sph::bench::Table table({"L/dx", "particles", "periods_averaged", "mean_cd", "mean_cl",
-                             "area_drift_max", "wall_reflections", "wall_s"});
+                             "mean_cd_fixed", "area_drift_max", "wall_reflections", "wall_s"});
     table.add_row(
         {sph::bench::Table::number(1.0 / c.dx), std::to_string(summary["particles"].get<long>()),
          sph::bench::Table::number(periods), n ? sph::bench::Table::number(cd_sum / n) : "-",
-         n ? sph::bench::Table::number(cl_sum / n) : "-",
+         n ? sph::bench::Table::number(cl_sum / n) : "-", fixed_cd,
          sph::bench::Table::number(summary["bodies"][0].value("area_drift_max", 0.0)),
          sph::bench::Table::number(summary["diagnostics"]["wall_reflections"]),
          sph::bench::Table::number(summary["wall_s"])});

@@ -32,3 +32,8 @@ target_link_libraries(bench-naca-tic PRIVATE sph_solver sph_bench sph_warnings C
 # vortex with a refined patch against the uniform coarse and fine runs.
 add_executable(bench-refinement refinement_bench.cpp)
 target_link_libraries(bench-refinement PRIVATE sph_solver sph_bench sph_warnings CLI11::CLI11)
+
+# The seed's swimming NACA0012 at Re = 5000 (deforming body): C_D and C_L over the periods, the
+# pressure's share of the thrust along both sides, pressure and vorticity pictures.
+add_executable(bench-swimming-foil swimming_foil_bench.cpp)
+target_link_libraries(bench-swimming-foil PRIVATE sph_solver sph_bench sph_warnings CLI11::CLI11)

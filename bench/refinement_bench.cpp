@@ -59,8 +59,8 @@ int main(int argc, char** argv) {
     const nlohmann::json stream = sph::bench::read_case("cases/refinement_uniform_flow.json");
     const nlohmann::json s = summary_of(stream, threads);
     Table table({"particles_by_level", "uniform_equivalent", "saving", "steps", "wall_s",
-                 "particle_steps_per_s", "splits", "merges", "velocity_max", "pressure_max",
-                 "mass", "refinement_share", "neighbours_share"});
+                 "particle_steps_per_s", "splits", "merges", "velocity_max", "pressure_max", "mass",
+                 "refinement_share", "neighbours_share"});
     table.add_row({levels_of(s), s["uniform_equivalent_particles"].dump(),
                    Table::number(s["refinement"]["saving"]), s["steps"].dump(),
                    Table::number(s["wall_s"]), Table::number(s["particle_steps_per_s"]),
@@ -83,9 +83,11 @@ int main(int argc, char** argv) {
     const Run runs[] = {
         {"uniform L/dx 25", 0.04, nullptr},
         {"uniform L/dx 50", 0.02, nullptr},
-        {"25, box [0.25, 0.75]^2 at 50", 0.04,
+        {"25, box [0.25, 0.75]^2 at 50",
+         0.04,
          {{{"level", 1}, {"box", {{"min", {0.25, 0.25}}, {"max", {0.75, 0.75}}}}}}},
-        {"25, circle r 0.2 at (0.4, 0.35) at 50", 0.04,
+        {"25, circle r 0.2 at (0.4, 0.35) at 50",
+         0.04,
          {{{"level", 1}, {"circle", {{"centre", {0.4, 0.35}}, {"radius", 0.2}}}}}},
     };
     Table vortex({"run", "particles_by_level", "steps", "wall_s", "velocity_l2", "decay",

@@ -2,8 +2,8 @@
 
 #include "sph/body_geometry.hpp"
 #include "sph/json_reader.hpp"
-#include "sph/refinement_region.hpp"
 #include "sph/midline_motion.hpp"
+#include "sph/refinement_region.hpp"
 
 #include <fmt/format.h>
 

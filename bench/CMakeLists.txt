@@ -7,7 +7,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 # line plots come from common/ (sph_plot), as sphctl's do.
 add_library(sph_bench STATIC particle_picture.cpp bench_table.cpp bench_case.cpp)
 target_link_libraries(sph_bench
-  PUBLIC PkgConfig::CAIRO fmt::fmt sph_json_paths sph_plot PRIVATE sph_warnings)
+  PUBLIC PkgConfig::CAIRO fmt::fmt sph_json_paths sph_plot sph_solver PRIVATE sph_warnings)
 
 # Taylor–Green vortex: speed against error at four resolutions, one against two threads.
 add_executable(bench-taylor-green taylor_green_bench.cpp)

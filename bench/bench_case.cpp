@@ -3,7 +3,10 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "sph/case.hpp"
 #include "sph/json_paths.hpp"
+#include "sph/scene.hpp"
+#include "sph/simulation.hpp"
 
 namespace sph::bench {
 
@@ -14,6 +17,16 @@ nlohmann::json read_case(const std::string& path, const std::vector<std::string>
   if (j.is_discarded()) throw std::runtime_error(path + " is not valid JSON");
   for (const auto& s : sets) sph::apply_override(j, s);
   return j;
+}
+
+nlohmann::json run_summary(const nlohmann::json& doc, int threads) {
+  sph::RunOptions o;
+  o.threads = threads;
+  sph::Simulation sim = sph::assemble(sph::make_scene(sph::Case::from_json(doc)), o);
+  sph::Observer quiet;
+  sph::RunControl control;
+  sim.run(quiet, control);
+  return sim.summary();
 }
 
 }  // namespace sph::bench

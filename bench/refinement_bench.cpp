@@ -19,16 +19,6 @@ namespace {
 
 using sph::bench::Table;
 
-nlohmann::json summary_of(const nlohmann::json& doc, int threads) {
-  sph::RunOptions o;
-  o.threads = threads;
-  sph::Simulation sim = sph::assemble(sph::make_scene(sph::Case::from_json(doc)), o);
-  sph::Observer quiet;
-  sph::RunControl control;
-  sim.run(quiet, control);
-  return sim.summary();
-}
-
 std::string levels_of(const nlohmann::json& s) {
   if (!s.contains("particles_by_level")) return "-";
   std::string out;
@@ -57,7 +47,7 @@ int main(int argc, char** argv) {
   try {
     // 1. The free stream.
     const nlohmann::json stream = sph::bench::read_case("cases/refinement_uniform_flow.json");
-    const nlohmann::json s = summary_of(stream, threads);
+    const nlohmann::json s = sph::bench::run_summary(stream, threads);
     Table table({"particles_by_level", "uniform_equivalent", "saving", "steps", "wall_s",
                  "particle_steps_per_s", "splits", "merges", "velocity_max", "pressure_max", "mass",
                  "refinement_share", "neighbours_share"});
@@ -96,7 +86,7 @@ int main(int argc, char** argv) {
       nlohmann::json c = base;
       c["dx"] = r.dx;
       if (!r.refinement.is_null()) c["refinement"] = r.refinement;
-      const nlohmann::json v = summary_of(c, threads);
+      const nlohmann::json v = sph::bench::run_summary(c, threads);
       const bool refined = v.contains("refinement");
       vortex.add_row({r.what, levels_of(v), v["steps"].dump(), Table::number(v["wall_s"]),
                       Table::number(v["errors"]["velocity_l2"]),

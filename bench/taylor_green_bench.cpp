@@ -16,16 +16,6 @@
 
 namespace {
 
-nlohmann::json summary_of(nlohmann::json doc, int threads) {
-  sph::RunOptions o;
-  o.threads = threads;
-  sph::Simulation sim = sph::assemble(sph::make_scene(sph::Case::from_json(doc)), o);
-  sph::Observer quiet;
-  sph::RunControl control;
-  sim.run(quiet, control);
-  return sim.summary();
-}
-
 std::string module_shares(const nlohmann::json& s) {
   std::string out;
   const double wall = s["wall_s"].get<double>();
@@ -70,7 +60,7 @@ int main(int argc, char** argv) {
       nlohmann::json c = base;
       c["dx"] = 1.0 / n;
       c["fluid"]["nu"] = 1.0 / re;
-      const nlohmann::json s = summary_of(c, 2);
+      const nlohmann::json s = sph::bench::run_summary(c, 2);
       const auto& e = s["errors"];
       table.add_row(
           {fmt::format("{:g}", re), std::to_string(n), std::to_string(s["particles"].get<long>()),
@@ -97,7 +87,7 @@ int main(int argc, char** argv) {
     std::vector<double> ips, wall;
     long particles = 0;
     for (int rep = 0; rep < 3; ++rep) {
-      const nlohmann::json s = summary_of(c, t);
+      const nlohmann::json s = sph::bench::run_summary(c, t);
       ips.push_back(s["interactions_per_s"]);
       wall.push_back(s["wall_s"]);
       particles = s["particles"];

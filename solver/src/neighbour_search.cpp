@@ -106,42 +106,12 @@ void NeighbourSearch::sort_into_cells(const std::array<std::vector<double>, kDim
   for (std::size_t i = 0; i < n; ++i) sorted_[fill[cell_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
-template <class Visit>
-void NeighbourSearch::scan(const std::array<std::vector<double>, kDim>& r, std::size_t i,
-                           Visit&& visit) const {
+template <class Within, class Visit>
+void NeighbourSearch::scan_cells(const std::array<std::vector<double>, kDim>& r, std::size_t i,
+                                 int rings, Within&& within, Visit&& visit) const {
   static_assert(kDim == 2);
   const double* x = r[0].data();
   const double* y = r[1].data();
-  const double r2max = radius_ * radius_;
-  const int cx0 = static_cast<int>(cell_[i] % cells_[0]);
-  const int cy0 = static_cast<int>(cell_[i] / cells_[0]);
-  for (int oy = -1; oy <= 1; ++oy) {
-    const int cy = neighbour_cell(1, cy0 + oy);
-    if (cy < 0) continue;
-    for (int ox = -1; ox <= 1; ++ox) {
-      const int cx = neighbour_cell(0, cx0 + ox);
-      if (cx < 0) continue;
-      const std::size_t c = static_cast<std::size_t>(cy) * cells_[0] + cx;
-      for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-        const std::uint32_t j = sorted_[k];
-        if (j == i) continue;
-        const double dx = periodicity_.delta(0, x[j] - x[i]);
-        const double dy = periodicity_.delta(1, y[j] - y[i]);
-        if (dx * dx + dy * dy < r2max) visit(j);
-      }
-    }
-  }
-}
-
-template <class Visit>
-void NeighbourSearch::scan_levels(const std::array<std::vector<double>, kDim>& r, std::size_t i,
-                                  Visit&& visit) const {
-  static_assert(kDim == 2);
-  const double* x = r[0].data();
-  const double* y = r[1].data();
-  const std::size_t li = level_[i];
-  const double* r2max = pair_radius2_.data() + li * kLevels;
-  const int rings = rings_[li];
   const int cx0 = static_cast<int>(cell_[i] % cells_[0]);
   const int cy0 = static_cast<int>(cell_[i] / cells_[0]);
   for (int oy = -rings; oy <= rings; ++oy) {
@@ -156,10 +126,25 @@ void NeighbourSearch::scan_levels(const std::array<std::vector<double>, kDim>& r
         if (j == i) continue;
         const double dx = periodicity_.delta(0, x[j] - x[i]);
         const double dy = periodicity_.delta(1, y[j] - y[i]);
-        if (dx * dx + dy * dy < r2max[level_[j]]) visit(j);
+        if (within(j, dx * dx + dy * dy)) visit(j);
       }
     }
   }
+}
+
+template <class Visit>
+void NeighbourSearch::scan(const std::array<std::vector<double>, kDim>& r, std::size_t i,
+                           Visit&& visit) const {
+  if (finest_ == 0) {
+    const double r2max = radius_ * radius_;
+    scan_cells(
+        r, i, 1, [r2max](std::uint32_t, double d2) { return d2 < r2max; }, visit);
+    return;
+  }
+  const std::size_t li = level_[i];
+  const double* r2max = pair_radius2_.data() + li * kLevels;
+  scan_cells(
+      r, i, rings_[li], [&](std::uint32_t j, double d2) { return d2 < r2max[level_[j]]; }, visit);
 }
 
 namespace {
@@ -202,13 +187,8 @@ void NeighbourSearch::build_lists(const std::array<std::vector<double>, kDim>& r
                                   std::size_t rows) {
   sort_into_cells(r);
 
-  if (finest_ == 0) {
-    fill_rows(rows, thread_buffers_, offsets_, indices_,
-              [&](std::size_t i, const auto& push) { scan(r, i, push); });
-  } else {
-    fill_rows(rows, thread_buffers_, offsets_, indices_,
-              [&](std::size_t i, const auto& push) { scan_levels(r, i, push); });
-  }
+  fill_rows(rows, thread_buffers_, offsets_, indices_,
+            [&](std::size_t i, const auto& push) { scan(r, i, push); });
 
   if (&r != &built_at_) built_at_ = r;
   rows_ = rows;
@@ -220,12 +200,6 @@ void NeighbourSearch::update(const Particles& p, std::span<const std::uint32_t> 
   const std::size_t n = p.size();
   const std::size_t old_rows = rows_;
   level_ = p.level.data();
-  const auto scan_any = [&](const auto& r, std::size_t i, const auto& visit) {
-    if (finest_ == 0)
-      scan(r, i, visit);
-    else
-      scan_levels(r, i, visit);
-  };
   // The new index of each old particle (kAdded for a removed one), and the reference positions.
   std::vector<std::uint32_t> new_of_old(built_size_, kAdded);
   std::array<std::vector<double>, kDim> ref;
@@ -248,7 +222,7 @@ void NeighbourSearch::update(const Particles& p, std::span<const std::uint32_t> 
   std::vector<std::uint32_t> extra_count(rows + 1, 0);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> extra;
   for (std::uint32_t a : added) {
-    scan_any(ref, a, [&](std::uint32_t j) {
+    scan(ref, a, [&](std::uint32_t j) {
       if (j < rows && old_index[j] != kAdded && old_index[j] < old_rows) extra.emplace_back(j, a);
     });
   }
@@ -262,7 +236,7 @@ void NeighbourSearch::update(const Particles& p, std::span<const std::uint32_t> 
   fill_rows(rows, thread_buffers_, offsets, indices, [&](std::size_t i, const auto& push) {
     const std::uint32_t o = old_index[i];
     if (o == kAdded || o >= old_rows) {
-      scan_any(ref, i, push);
+      scan(ref, i, push);
       return;
     }
     for (std::uint32_t k = offsets_[o]; k < offsets_[o + 1]; ++k) {

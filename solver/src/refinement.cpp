@@ -257,7 +257,6 @@ void Refinement::after_step(StageContext& ctx) {
 
   // 4. The set changes: children out, parents back, splitting particles into children.
   change(p, parents, child_u, child_rho, merging);
-  count_levels(p);
 }
 
 void Refinement::count_levels(const Particles& p) {

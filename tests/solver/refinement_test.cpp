@@ -316,15 +316,7 @@ TEST(Refinement, ARestartOfARefinedRunContinuesBitIdentically) {
   Simulation resumed = restart(out / "checkpoint.h5", o);
   for (int s = 0; s < 40; ++s) resumed.step();
   EXPECT_EQ(resumed.time(), uninterrupted.time());
-  const Particles& a = resumed.particles();
-  const Particles& b = uninterrupted.particles();
-  ASSERT_EQ(a.size(), b.size());
-  EXPECT_EQ(a.r, b.r);
-  EXPECT_EQ(a.u, b.u);
-  EXPECT_EQ(a.rho, b.rho);
-  EXPECT_EQ(a.m, b.m);
-  EXPECT_EQ(a.id, b.id);
-  EXPECT_EQ(a.level, b.level);
+  test::expect_identical(resumed.particles(), uninterrupted.particles());
   EXPECT_EQ(refinement_of(resumed).merges(), refinement_of(uninterrupted).merges());
   EXPECT_EQ(refinement_of(resumed).passive_count(), refinement_of(uninterrupted).passive_count());
   fs::remove_all(out);

@@ -25,18 +25,6 @@ Simulation make(const nlohmann::json& j, const fs::path& out = {}) {
   return assemble(make_scene(Case::from_json(j)), o);
 }
 
-// Every persistent field of every particle, bit for bit.
-void expect_identical(const Particles& a, const Particles& b) {
-  ASSERT_EQ(a.size(), b.size());
-  EXPECT_EQ(a.r, b.r);
-  EXPECT_EQ(a.u, b.u);
-  EXPECT_EQ(a.rho, b.rho);
-  EXPECT_EQ(a.m, b.m);
-  EXPECT_EQ(a.id, b.id);
-  EXPECT_EQ(a.kind, b.kind);
-  EXPECT_EQ(a.next_id, b.next_id);
-}
-
 class Recorder : public Observer {
  public:
   void on_sample(const Sample& s) override { samples.push_back(s); }
@@ -134,7 +122,7 @@ TEST(Run, RestartFromACheckpointContinuesBitIdentically) {
   for (int s = 0; s < 25; ++s) resumed.step();
   EXPECT_EQ(resumed.time(), uninterrupted.time());
   EXPECT_EQ(resumed.steps(), uninterrupted.steps());
-  expect_identical(resumed.particles(), uninterrupted.particles());
+  test::expect_identical(resumed.particles(), uninterrupted.particles());
   fs::remove_all(out);
 }
 
@@ -158,7 +146,7 @@ TEST(Run, RestartOfAnOpenChannelWithABodyContinuesBitIdentically) {
   Simulation resumed = restart(out / "checkpoint.h5", o);
   for (int s = 0; s < 60; ++s) resumed.step();
   EXPECT_EQ(resumed.time(), uninterrupted.time());
-  expect_identical(resumed.particles(), uninterrupted.particles());
+  test::expect_identical(resumed.particles(), uninterrupted.particles());
   fs::remove_all(out);
 }
 
@@ -184,7 +172,7 @@ TEST(Run, SuspendedRunResumesToTheSameEnd) {
   RunControl cc;
   EXPECT_EQ(second.run(rc, cc), RunOutcome::kFinished);
 
-  expect_identical(second.particles(), whole.particles());
+  test::expect_identical(second.particles(), whole.particles());
   // The resumed run does not emit the samples already recorded.
   ASSERT_FALSE(rc.samples.empty());
   EXPECT_GT(rc.samples.front().t, rb.samples.back().t);

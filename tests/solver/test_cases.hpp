@@ -1,13 +1,30 @@
 // Small cases for the solver's tests, built in code so each test states what it runs.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "sph/particles.hpp"
+
 namespace sph::test {
+
+// Every persistent field of every particle, bit for bit.
+inline void expect_identical(const Particles& a, const Particles& b) {
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.r, b.r);
+  EXPECT_EQ(a.u, b.u);
+  EXPECT_EQ(a.rho, b.rho);
+  EXPECT_EQ(a.m, b.m);
+  EXPECT_EQ(a.id, b.id);
+  EXPECT_EQ(a.kind, b.kind);
+  EXPECT_EQ(a.flags, b.flags);
+  EXPECT_EQ(a.level, b.level);
+  EXPECT_EQ(a.next_id, b.next_id);
+}
 
 // An empty folder $TMPDIR/sph_test_NAME_PID for a test's outputs; the test removes it.
 inline std::filesystem::path fresh_dir(const std::string& name) {

@@ -96,13 +96,14 @@ class NeighbourSearch {
   void build_lists(const std::array<std::vector<double>, kDim>& r, std::size_t rows);
   // The counting sort of the particles by the cells of positions r (cell_, cell_start_, sorted_).
   void sort_into_cells(const std::array<std::vector<double>, kDim>& r);
-  // Calls visit(j) for every j != i within radius() of r_i, in the cells' order.
+  // Calls visit(j) for every j != i within the pair's list radius of r_i (radius() in one
+  // level), in the cells' order.
   template <class Visit>
   void scan(const std::array<std::vector<double>, kDim>& r, std::size_t i, Visit&& visit) const;
-  // The same by level: j within the pair's radius of r_i, from the rings i's level needs.
-  template <class Visit>
-  void scan_levels(const std::array<std::vector<double>, kDim>& r, std::size_t i,
-                   Visit&& visit) const;
+  // The cells `rings` around i's, for the j with within(j, |r_ij|²).
+  template <class Within, class Visit>
+  void scan_cells(const std::array<std::vector<double>, kDim>& r, std::size_t i, int rings,
+                  Within&& within, Visit&& visit) const;
   // A neighbouring cell coordinate, wrapped along periodic axes; -1 when outside the grid.
   int neighbour_cell(int d, int c) const {
     const int n = cells_[static_cast<std::size_t>(d)];

@@ -67,7 +67,8 @@ class Refinement final : public Module {
   std::size_t passive_count() const { return families_.size(); }
   std::int64_t splits() const { return splits_; }
   std::int64_t merges() const { return merges_; }
-  // Active fluid particles per level, coarsest first (as of the last step or sample).
+  // Active fluid particles per level, coarsest first (as of t = 0 or the last sample; the run's
+  // last step is always sampled).
   const std::vector<std::int64_t>& particles_by_level() const { return by_level_; }
 
  private:

@@ -1,13 +1,18 @@
-// Cylinder benchmark (issue 4): flow past a circular cylinder at Re = 100 from
-// cases/cylinder_re100.json at three resolutions (D/Δx = 10, 12.5, 16 by default; --resolutions),
-// speed against error: particles, wall time, mean C_D, C_L amplitude and St of each run and their
+// Cylinder benchmark (issues 4 and 12): flow past a circular cylinder at Re = 100.
+//   Uniform (default): cases/cylinder_re100.json at three resolutions (D/Δx = 10, 12.5, 16 by
+//   default; --resolutions). About 40 min on two idle cores (measured: 6, 12 and about 24 min at
+//   D/dx = 10, 12.5 and 16; the README's table).
+//   --apr: cases/cylinder_re100_apr.json (the large domain, blockage 2 %) with D/Δx at the body
+//   20, 40 and 80 (--resolutions): the far field and the coarse levels stay, the finest body
+//   band is dropped (20) or a band of half the width is added one level finer (80). The saving
+//   against the uniform lattice at the finest Δx is in the table. About 80 min at 40.
+// Speed against error: particles, wall time, mean C_D, C_L amplitude and St of each run and their
 // errors against the mean of the references (reference/cylinder.md: C_D 1.356, C_L
 // amplitude 0.297, St 0.167, the means of Braza, Liu, Calhoun, Russell & Wang). Not a test: it
-// prints a table, writes DIR/cylinder_re100.csv and a plot of C_D and C_L against time with the
-// references' band (DIR/cylinder_re100.png). About 40 min on two idle cores at the default
-// resolutions (measured: 6, 12 and about 24 min at D/dx = 10, 12.5 and 16; the README's table).
-// Run from the project root: bench-cylinder [--out DIR] [--threads N] [--resolutions a b c]
-//   [--end-time T].
+// prints a table, writes DIR/cylinder_re100.csv (DIR/cylinder_re100_apr.csv) and a plot of C_D
+// and C_L against time with the references' band (.png beside it).
+// Run from the project root: bench-cylinder [--out DIR] [--threads N] [--apr]
+//   [--resolutions a b c] [--end-time T].
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
@@ -28,14 +33,16 @@ using nlohmann::json;
 struct Options {
   std::filesystem::path out = "runs/bench";  // ignored by git
   int threads = 2;
-  std::vector<double> resolutions = {10.0, 12.5, 16.0};
-  double end_time = 0.0;  // 0: the case's
+  std::vector<double> resolutions;  // D/dx (at the body with --apr)
+  double end_time = 0.0;            // 0: the case's
+  bool apr = false;
 };
 
 // The references' means (cylinder.md, Re = 100) and their band, widened by about 5 % (the
 // acceptance band of issue 4).
 constexpr double kCdRef = 1.356, kClRef = 0.297, kStRef = 0.167;
 constexpr double kCdLo = 1.28, kCdHi = 1.45, kClLo = 0.22, kClHi = 0.40;
+constexpr double kAprCdLo = 1.31, kAprCdHi = 1.39, kAprClLo = 0.30, kAprClHi = 0.36;
 
 struct Run {
   double resolution = 0.0;
@@ -57,9 +64,41 @@ class Recorder final : public sph::Observer {
   Run& run_;
 };
 
-Run run(json j, double resolution, const Options& o) {
+// The APR case with D/Δx = `resolution` at the body: its levels above the one that gives it are
+// dropped, or body bands of half the finest band's width are added, one level each.
+void set_body_resolution(json& j, double resolution) {
   const double d = 2.0 * j["bodies"][0]["radius"].get<double>();
-  sph::apply_override(j, fmt::format("dx={}", d / resolution));
+  const double levels = std::log2(resolution * j["dx"].get<double>() / d);
+  const int finest = static_cast<int>(std::lround(levels));
+  if (finest < 1 || std::abs(levels - finest) > 1e-9) {
+    throw std::runtime_error(
+        fmt::format("--apr: D/dx = {} at the body is not D/dx_0 = {} times a power of two",
+                    resolution, d / j["dx"].get<double>()));
+  }
+  json regions = json::array();
+  int top = 0;
+  double band = 0.0;
+  for (const json& r : j["refinement"]) {
+    if (r["level"].get<int>() > finest) continue;
+    top = std::max(top, r["level"].get<int>());
+    if (r.contains("body") && r["level"].get<int>() == top) band = r["distance"].get<double>();
+    regions.push_back(r);
+  }
+  for (int k = top + 1; k <= finest; ++k) {
+    if (band <= 0.0) throw std::runtime_error("--apr: the case's finest region is not a body band");
+    band *= 0.5;
+    regions.push_back({{"level", k}, {"body", j["bodies"][0]["name"]}, {"distance", band}});
+  }
+  j["refinement"] = regions;
+}
+
+Run run(json j, double resolution, const Options& o) {
+  if (o.apr) {
+    set_body_resolution(j, resolution);
+  } else {
+    const double d = 2.0 * j["bodies"][0]["radius"].get<double>();
+    sph::apply_override(j, fmt::format("dx={}", d / resolution));
+  }
   if (o.end_time > 0) sph::apply_override(j, fmt::format("end_time={}", o.end_time));
   sph::RunOptions options;
   options.threads = o.threads;
@@ -92,27 +131,38 @@ int main(int argc, char** argv) {
   CLI::App app{"Cylinder at Re = 100: C_D, C_L amplitude and St against resolution and time"};
   app.add_option("--out", o.out, "Folder for the CSV file and the plot");
   app.add_option("--threads", o.threads, "OpenMP threads")->check(CLI::PositiveNumber);
-  app.add_option("--resolutions", o.resolutions, "D/dx of the runs")->expected(1, 6);
+  app.add_option("--resolutions", o.resolutions,
+                 "D/dx of the runs (at the body with --apr; default 10 12.5 16, or 20 40 80)")
+      ->expected(1, 6);
+  app.add_flag("--apr", o.apr, "The refined case on the large domain");
   app.add_option("--end-time", o.end_time, "End time of each run (default: the case's)");
   CLI11_PARSE(app, argc, argv);
+  if (o.resolutions.empty()) {
+    o.resolutions =
+        o.apr ? std::vector<double>{20.0, 40.0, 80.0} : std::vector<double>{10.0, 12.5, 16.0};
+  }
+  const std::string name = o.apr ? "cylinder_re100_apr" : "cylinder_re100";
   try {
-    const json base = sph::bench::read_case("cases/cylinder_re100.json");
+    const json base = sph::bench::read_case("cases/" + name + ".json");
     std::vector<Run> runs;
     for (double n : o.resolutions) runs.push_back(run(base, n, o));
 
-    sph::bench::Table table({"D/dx", "particles", "steps", "wall_s", "particle_steps_per_s",
-                             "cd_mean", "cd_err", "cl_amplitude", "cl_err", "strouhal", "st_err",
-                             "periods"});
+    sph::bench::Table table({"D/dx", "particles", "uniform_equivalent", "saving", "steps", "wall_s",
+                             "particle_steps_per_s", "neighbours_share", "cd_mean", "cd_err",
+                             "cl_amplitude", "cl_err", "strouhal", "st_err", "periods"});
     using sph::bench::Table;
     for (const Run& r : runs) {
       const json& c = r.summary["coefficients"];
       const double cd = number_or_nan(c, "cd_mean"), cl = number_or_nan(c, "cl_amplitude"),
                    st = number_or_nan(c, "strouhal");
+      const double particles = r.summary["particles"].get<double>();
+      const double uniform = r.summary.value("uniform_equivalent_particles", particles);
+      const double wall = r.summary["wall_s"].get<double>();
       table.add_row(
-          {Table::number(r.resolution), Table::number(r.summary["particles"].get<double>()),
-           Table::number(r.summary["steps"].get<double>()),
-           Table::number(r.summary["wall_s"].get<double>()),
-           Table::number(r.summary["particle_steps_per_s"].get<double>()), Table::number(cd),
+          {Table::number(r.resolution), Table::number(particles), Table::number(uniform),
+           Table::number(uniform / particles), Table::number(r.summary["steps"].get<double>()),
+           Table::number(wall), Table::number(r.summary["particle_steps_per_s"].get<double>()),
+           Table::number(r.summary["modules"].value("neighbours", 0.0) / wall), Table::number(cd),
            percent(cd, kCdRef), Table::number(cl), percent(cl, kClRef), Table::number(st),
            percent(st, kStRef), Table::number(c["window"].value("periods", 0))});
     }
@@ -121,7 +171,7 @@ int main(int argc, char** argv) {
         "amplitude {}, St {}); the case's domain and blockage: see its description",
         o.threads, kCdRef, kClRef, kStRef));
     std::filesystem::create_directories(o.out);
-    table.write_csv(o.out / "cylinder_re100.csv");
+    table.write_csv(o.out / (name + ".csv"));
 
     sph::Figure plot{"Cylinder, Re = 100: C_D (upper) and C_L (lower), references' band",
                      "t U / D",
@@ -140,17 +190,22 @@ int main(int argc, char** argv) {
       plot.series.push_back(std::move(cl));
       if (!runs[k].t.empty()) t_end = std::max(t_end, runs[k].t.back());
     }
-    // The band as horizontal lines: C_D in [1.28, 1.45], C_L peaks at ±[0.22, 0.40].
-    for (double v : {kCdLo, kCdHi, kClLo, kClHi, -kClLo, -kClHi}) {
-      plot.series.push_back({v == kCdLo ? "reference band (widened 5 %)" : "",
-                             {0.0, t_end},
-                             {v, v},
-                             false,
-                             std::array{0.3, 0.3, 0.3}});
+    // The band as horizontal lines: C_D in [1.28, 1.45], C_L peaks at ±[0.22, 0.40]; with --apr
+    // the refinement issue's band of the large-domain references (Park, Liu, Qu): C_D in
+    // [1.31, 1.39], C_L peaks at ±[0.30, 0.36].
+    const std::array<double, 4> band = o.apr ? std::array{kAprCdLo, kAprCdHi, kAprClLo, kAprClHi}
+                                             : std::array{kCdLo, kCdHi, kClLo, kClHi};
+    for (double v : {band[0], band[1], band[2], band[3], -band[2], -band[3]}) {
+      plot.series.push_back(
+          {v == band[0] ? (o.apr ? "acceptance band" : "reference band (widened 5 %)") : "",
+           {0.0, t_end},
+           {v, v},
+           false,
+           std::array{0.3, 0.3, 0.3}});
     }
-    sph::write_plot(plot, o.out / "cylinder_re100.png", 900, 560);
-    fmt::print("wrote {} and {}\n", (o.out / "cylinder_re100.csv").string(),
-               (o.out / "cylinder_re100.png").string());
+    sph::write_plot(plot, o.out / (name + ".png"), 900, 560);
+    fmt::print("wrote {} and {}\n", (o.out / (name + ".csv")).string(),
+               (o.out / (name + ".png")).string());
   } catch (const std::exception& e) {
     fmt::print(stderr, "bench-cylinder: {}\n", e.what());
     return 1;

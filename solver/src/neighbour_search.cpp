@@ -22,8 +22,11 @@ NeighbourSearch::NeighbourSearch(const Vec& lo, const Vec& hi, const Periodicity
   }
   const auto support_of = [&](int k) { return support / static_cast<double>(1 << k); };
   // Cells as large as the finest pair's radius; each level scans the rings its coarsest pair
-  // (with level 0) needs.
-  const double cell = 0.5 * (support_of(finest_) + support_of(finest_)) + skin;
+  // (with level 0) needs. With one level, cells of half the radius: the 5 x 5 cells around a
+  // particle cover 6.25 r² where 3 x 3 cover 9 r², a third fewer candidates to test (a
+  // refined run's coarse particles would scan four times as many, mostly empty, cells).
+  const double cells_per_radius = finest_ == 0 ? 2.0 : 1.0;
+  const double cell = (0.5 * (support_of(finest_) + support_of(finest_)) + skin) / cells_per_radius;
   for (int k = 0; k <= finest_; ++k) {
     for (int l = 0; l <= finest_; ++l) {
       const double radius = 0.5 * (support_of(k) + support_of(l)) + skin;
@@ -39,9 +42,9 @@ NeighbourSearch::NeighbourSearch(const Vec& lo, const Vec& hi, const Periodicity
     const int n = std::max(1, static_cast<int>(std::floor(extent / cell)));
     if (periodicity_.periodic(d) && n < 2 * point_rings_ + 1) {
       throw std::invalid_argument(fmt::format(
-          "the periodic box is {} long along axis {}, less than three kernel supports ({}): "
+          "the periodic box is {} long along axis {}, less than the {} cells of the search ({}): "
           "use a smaller dx or a larger domain",
-          extent, d, 3 * radius_));
+          extent, d, 2 * point_rings_ + 1, (2 * point_rings_ + 1) * cell));
     }
     cells_[k] = n;
     inv_cell_[k] = n / extent;
@@ -138,7 +141,7 @@ void NeighbourSearch::scan(const std::array<std::vector<double>, kDim>& r, std::
   if (finest_ == 0) {
     const double r2max = radius_ * radius_;
     scan_cells(
-        r, i, 1, [r2max](std::uint32_t, double d2) { return d2 < r2max; }, visit);
+        r, i, rings_[0], [r2max](std::uint32_t, double d2) { return d2 < r2max; }, visit);
     return;
   }
   const std::size_t li = level_[i];

@@ -112,7 +112,6 @@ void Refinement::initialise(Particles& particles, const Scene& scene, const Phys
     change(particles, parents, child_u, child_rho, {});
   }
   splits_ = 0;  // count the splits of the run, not of the initial lattice
-  t_last_ = 0.0;
   count_levels(particles);
 }
 
@@ -175,9 +174,7 @@ void Refinement::change(Particles& p, const std::vector<std::uint32_t>& parents,
   }
   splits_ += static_cast<std::int64_t>(parents.size());
   // The merged parents come back (with fresh ids: an id is never reused) at their children's
-  // centre of mass, which conserves it: the passive parent's own position drifts from where its
-  // fluid went (it follows the Shepard velocity, the children the flow and the shifting), and
-  // two parents coming back there were seen 0.2 Δx apart behind a cylinder.
+  // centre of mass, which conserves it.
   for (const auto& [id, s] : sums) {
     const Family& f = families_.at(id);
     Vec r = f.r + s.moment / s.m;
@@ -198,34 +195,66 @@ void Refinement::change(Particles& p, const std::vector<std::uint32_t>& parents,
   }
 }
 
+void Refinement::follow_children(const Particles& p) {
+  // Σ m, Σ m (r - r_family) (periodic) and Σ m u of each family's fluid.
+  struct Sums {
+    double m = 0.0;
+    Vec moment = Vec::Zero();
+    Vec momentum = Vec::Zero();
+  };
+  std::unordered_map<std::int64_t, Sums> sums;
+  sums.reserve(families_.size());
+  const auto add = [&](std::int64_t family, double m, const Vec& r, const Vec& u) {
+    Sums& s = sums[family];
+    const Vec& at = families_.at(family).r;
+    s.m += m;
+    for (int d = 0; d < kDim; ++d) s.moment[d] += m * periodicity_.delta(d, r[d] - at[d]);
+    s.momentum += m * u;
+  };
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != Kind::kFluid) continue;
+    const auto up = parent_of_.find(p.id[i]);
+    if (up != parent_of_.end()) add(up->second, p.m[i], p.position(i), p.velocity(i));
+  }
+  // The finest families first, so that a passive child is where its own children are before
+  // its parent counts it.
+  std::vector<std::pair<int, std::int64_t>> order;
+  order.reserve(families_.size());
+  for (const auto& [id, f] : families_) order.emplace_back(-static_cast<int>(f.level), id);
+  std::sort(order.begin(), order.end());
+  std::vector<std::int64_t> empty;
+  for (const auto& [minus_level, id] : order) {
+    Family& f = families_.at(id);
+    const auto it = sums.find(id);
+    if (it == sums.end() || !(it->second.m > 0.0)) {  // every child left the domain
+      empty.push_back(id);
+      continue;
+    }
+    const Sums& s = it->second;
+    f.r += s.moment / s.m;
+    for (int d = 0; d < kDim; ++d) f.r[d] = periodicity_.wrap(d, f.r[d]);
+    f.u = s.momentum / s.m;
+    const auto up = parent_of_.find(id);
+    if (up != parent_of_.end()) add(up->second, s.m, f.r, f.u);
+  }
+  for (const std::int64_t id : empty) {
+    const auto up = parent_of_.find(id);
+    if (up != parent_of_.end()) {
+      for (auto& c : families_.at(up->second).children) {
+        if (c == id) c = -1;
+      }
+      parent_of_.erase(up);
+    }
+    families_.erase(id);
+  }
+}
+
 void Refinement::after_step(StageContext& ctx) {
   Particles& p = ctx.particles;
   const NeighbourSearch& nb = ctx.neighbours;
-  const double dt = ctx.t - t_last_;
-  t_last_ = ctx.t;
 
-  // 1. The passive parents follow the active fluid around them (Shepard, at their own h).
-  std::vector<Family*> family;
-  family.reserve(families_.size());
-  for (auto& [id, f] : families_) family.push_back(&f);
-  const auto n_families = static_cast<std::ptrdiff_t>(family.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t k = 0; k < n_families; ++k) {
-    Family& f = *family[static_cast<std::size_t>(k)];
-    const WendlandC2& kernel = ctx.physics.levels.of_level(f.level);
-    double sw = 0.0;
-    Vec su = Vec::Zero();
-    for_each_point_pair(
-        p, nb, kernel, f.r, [&](std::uint32_t j) { return is_fluid(p, j); },
-        [&](const PointPair& q) {
-          const double w = q.w * p.m[q.j] / p.rho[q.j];
-          sw += w;
-          su += w * p.velocity(q.j);
-        });
-    if (sw > 0) f.u = su / sw;
-    f.r += dt * f.u;
-    for (int d = 0; d < kDim; ++d) f.r[d] = periodicity_.wrap(d, f.r[d]);
-  }
+  // 1. The passive parents sit at their children's centre of mass.
+  follow_children(p);
 
   // 2. Parents out of their region and its buffer merge, once none of their children is split.
   std::unordered_set<std::int64_t> merging;
@@ -348,7 +377,6 @@ void Refinement::save(Archive& a) const {
   a.put("family_m", m);
   a.put("splits", splits_);
   a.put("merges", merges_);
-  a.put("t_last", t_last_);
 }
 
 void Refinement::load(const Archive& a) {
@@ -378,7 +406,6 @@ void Refinement::load(const Archive& a) {
   }
   splits_ = a.integer("splits");
   merges_ = a.integer("merges");
-  t_last_ = a.scalar("t_last");
 }
 
 }  // namespace sph

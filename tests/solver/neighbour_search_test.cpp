@@ -189,10 +189,13 @@ TEST(NeighbourSearch, CellOrderSortsOnlyTheGivenRange) {
   for (std::uint32_t i = 0; i < 150; ++i) EXPECT_EQ(first[i], i);
 }
 
-TEST(NeighbourSearch, RejectsAPeriodicBoxShorterThanThreeCells) {
-  const Vec lo(0.0, 0.0), hi(0.25, 1.0);
+// One level: cells of half the radius, 5 x 5 of them around a particle, so a periodic box needs
+// 5 cells (2.5 radii) along each axis.
+TEST(NeighbourSearch, RejectsAPeriodicBoxShorterThanItsCells) {
+  const Vec lo(0.0, 0.0), hi(0.24, 1.0), fits(0.25, 1.0);
   EXPECT_THROW(NeighbourSearch(lo, hi, Periodicity(lo, hi, {true, true}), 0.1, 0.0),
                std::invalid_argument);
+  EXPECT_NO_THROW(NeighbourSearch(lo, fits, Periodicity(lo, fits, {true, true}), 0.1, 0.0));
 }
 
 }  // namespace

@@ -18,22 +18,24 @@
 
 namespace sph {
 
-// Calls rows(lo, hi) for each thread's share of [0, n), as `omp parallel for schedule(static)`
-// would split it, and sums what the calls return (when they return a count). The loop itself
-// then lives in a function that can be multi-versioned (an OpenMP region's body cannot).
+// This thread's share [lo, hi) of [0, n), as `omp parallel for schedule(static)` would split it.
+inline void thread_rows(std::size_t n, std::size_t& lo, std::size_t& hi) {
+  const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+  const auto t = static_cast<std::size_t>(omp_get_thread_num());
+  lo = n * t / nt;
+  hi = n * (t + 1) / nt;
+}
+
+// Calls rows(lo, hi) for each thread's share of [0, n) and sums what the calls return (when
+// they return a count). The loop itself then lives in a function that can be multi-versioned
+// (an OpenMP region's body cannot).
 template <class Rows>
 auto parallel_rows(std::size_t n, Rows&& rows) {
-  const auto share = [n](std::size_t& lo, std::size_t& hi) {
-    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    lo = n * t / nt;
-    hi = n * (t + 1) / nt;
-  };
   if constexpr (std::is_void_v<std::invoke_result_t<Rows&, std::size_t, std::size_t>>) {
 #pragma omp parallel
     {
       std::size_t lo = 0, hi = 0;
-      share(lo, hi);
+      thread_rows(n, lo, hi);
       rows(lo, hi);
     }
   } else {
@@ -41,11 +43,25 @@ auto parallel_rows(std::size_t n, Rows&& rows) {
 #pragma omp parallel reduction(+ : total)
     {
       std::size_t lo = 0, hi = 0;
-      share(lo, hi);
+      thread_rows(n, lo, hi);
       total += rows(lo, hi);
     }
     return total;
   }
+}
+
+// The same for rows(lo, hi) that return a double: the largest of the returns.
+template <class Rows>
+double parallel_rows_max(std::size_t n, Rows&& rows) {
+  double largest = 0.0;
+#pragma omp parallel reduction(max : largest)
+  {
+    std::size_t lo = 0, hi = 0;
+    thread_rows(n, lo, hi);
+    const double here = rows(lo, hi);
+    largest = here > largest ? here : largest;
+  }
+  return largest;
 }
 
 }  // namespace sph

@@ -17,8 +17,12 @@
 // h_ij = (h_i + h_j)/2 (smoothing.hpp), which keeps every pair force antisymmetric; Chiron et
 // al. instead let each level's active particles see their own level's passive particles in a
 // buffer, whose values are interpolated from the other level, which is not conservative. A
-// passive parent is carried by the Shepard-interpolated velocity of the active fluid around it
-// (as in Chiron et al.), so that it sits where its fluid went when it becomes active again.
+// passive parent sits at its children's centre of mass (a passive child counting with its
+// own children), not where the Shepard-interpolated velocity around it carries it (Chiron et
+// al.): next to a no-slip wall that velocity differs from its children's, and in the Re = 100
+// cylinder at t = 40, 135 of 1 431 Shepard-advected level-3 parents had drifted into the body
+// while their children left with the flow, never to merge (level-3 and -4 particles reached
+// the outlet, 20 D beyond their regions, and close pairs there cut Δt tenfold).
 //
 // The passive parents live in this module, outside the particles the passes compute; snapshots
 // hold them with active = 0 (inactive_particles()).
@@ -95,6 +99,9 @@ class Refinement final : public Module {
               const std::vector<Vec>& child_u, const std::vector<double>& child_rho,
               const std::unordered_set<std::int64_t>& merging);
   void count_levels(const Particles& p);
+  // Moves each passive parent to its fluid's centre of mass with its mean velocity, and drops
+  // the families whose children have all left the domain.
+  void follow_children(const Particles& p);
 
   RefinementRegions regions_;
   int finest_ = 0;
@@ -105,7 +112,6 @@ class Refinement final : public Module {
   std::unordered_map<std::int64_t, std::int64_t> parent_of_;  // a child's id -> its parent's
   std::int64_t splits_ = 0;
   std::int64_t merges_ = 0;
-  double t_last_ = 0.0;
   double uniform_equivalent_ = 0.0;  // the fluid's volume / Δx_finest²
   std::vector<std::int64_t> by_level_;
   mutable Particles inactive_;  // the passive parents, for snapshots

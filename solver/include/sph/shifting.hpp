@@ -58,6 +58,7 @@ class Shifting {
   ShiftingParams params_;
   std::array<std::vector<double>, kDim> shift_;
   std::array<std::vector<double>, kDim + 1> correction_;  // of u, v and ρ
+  std::vector<double> volume_;                            // V_j = m_j / ρ_j, where a sum needs it
 };
 
 }  // namespace sph

@@ -1,7 +1,7 @@
 // Adaptive particle refinement (refinement.hpp): the regions' validation, splitting and merging
-// that conserve mass and momentum, a round trip through two levels in a uniform flow, MLS across
-// a level interface, the neighbour list by level, the divergence at a level interface, and a
-// bit-identical restart of a refined run.
+// that conserve mass and momentum, passive parents that follow their children, a round trip through
+// two levels in a uniform flow, MLS across a level interface, the neighbour list by level, the
+// divergence at a level interface, and a bit-identical restart of a refined run.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -179,6 +179,54 @@ TEST(Refinement, SplittingAndMergingConserveMassAndMomentum) {
   EXPECT_GT(r.splits(), 20);
   EXPECT_GT(r.merges(), 20);
   EXPECT_LT((momentum(sim.particles()) - p0).norm(), 1e-14 * scale);
+}
+
+TEST(Refinement, APassiveParentIsWhereItsChildrenAre) {
+  // Fluid at rest with one level-1 circle of radius 0.4 about (2, 1). Every child is carried
+  // 1.2 downstream by hand: the parents must follow them out of the circle and merge, there.
+  // (A parent moved by the velocity of the fluid around it, as in Chiron et al., stays in the
+  // emptied circle: next to a wall it drifted into the body and its children never merged.)
+  nlohmann::json c = free_stream_case(0.1, 1.0);
+  c["initial"]["velocity"] = {0.0, 0.0};
+  c["refinement"] = {{{"level", 1}, {"circle", {{"centre", {2.0, 1.0}}, {"radius", 0.4}}}}};
+  c["scheme"]["shifting"] = false;
+  Simulation sim = make(c);
+  const std::size_t families = refinement_of(sim).passive_count();
+  ASSERT_GT(families, 30u);
+  Particles& p = sim.particles();
+  const double m0 = mass(p);
+  Vec centre = Vec::Zero();  // of the children, before and after (no wrap: none crosses x = 4)
+  double m1 = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != Kind::kFluid || p.level[i] != 1) continue;
+    p.r[0][i] += 1.2;
+    centre += p.m[i] * p.position(i);
+    m1 += p.m[i];
+  }
+  centre /= m1;
+  ASSERT_LT(centre[0] + 0.4, 4.0);
+  sim.step();
+  const Refinement& r = refinement_of(sim);
+  EXPECT_EQ(r.passive_count(), 0u);
+  EXPECT_EQ(r.merges(), static_cast<std::int64_t>(families));
+  EXPECT_EQ(r.splits(), 0);
+  Vec merged = Vec::Zero();
+  double m_merged = 0.0;
+  std::size_t level1 = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != Kind::kFluid) continue;
+    level1 += p.level[i] == 1;
+    if (std::abs(p.r[0][i] - centre[0]) < 0.5 && std::abs(p.r[1][i] - centre[1]) < 0.5) {
+      merged += p.m[i] * p.position(i);
+      m_merged += p.m[i];
+    }
+  }
+  EXPECT_EQ(level1, 0u);
+  EXPECT_NEAR(mass(p), m0, 1e-12);
+  // The children's mass came back about their centre of mass (with the level-0 fluid that was
+  // there already, symmetric about it).
+  EXPECT_GT(m_merged, 1.9 * m1);
+  EXPECT_LT((merged / m_merged - centre).norm(), 0.02);
 }
 
 TEST(Refinement, AUniformFlowComesBackToItsLatticeAfterAPeriod) {

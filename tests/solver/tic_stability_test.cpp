@@ -1,9 +1,10 @@
 // The seed's hard case (Sun et al. 2017, §III-A, fig. 1), short and coarse: NACA0010 at
-// α = 30°, Re = 10 000, c/Δx = 25 (cases/naca0010_re10000.json), to t U/c = 7. Without TIC the
-// fluid tears open in the wake's low-pressure region (voids from t U/c ≈ 5.8, 0.14 % of the
-// fluid particles by t = 6.5 and growing); with TIC it does not (none up to t = 10). The
-// void measure is the diagnostics' void_fraction. bench-naca-tic runs it to the end with
-// pictures.
+// α = 30°, Re = 10 000, c/Δx = 25 (cases/naca0010_re10000.json), to t U/c = 9. Without TIC the
+// fluid tears open in the wake's low-pressure region; with TIC it does not (none up to t = 10).
+// When the first void opens is chaotic: t ≈ 6.0 with one order of the neighbour lists and
+// 7.7 with another (cells of half the radius), the summation order alone; by t = 9 the void
+// fraction is 0.16 % (about 33 particles) and growing. The void measure is the diagnostics'
+// void_fraction. bench-naca-tic runs it to the end with pictures.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -28,8 +29,8 @@ double largest_void_fraction(bool tic) {
   std::ifstream in("cases/naca0010_re10000.json");
   EXPECT_TRUE(in) << "run from the project root";
   nlohmann::json j = nlohmann::json::parse(in);
-  j["end_time"] = 7.0;
-  j["output"] = {{"every", 0.1}, {"snapshot_every", 7.0}};
+  j["end_time"] = 9.0;
+  j["output"] = {{"every", 0.1}, {"snapshot_every", 9.0}};
   j["scheme"]["tic"] = tic;
   RunOptions o;
   o.threads = 2;

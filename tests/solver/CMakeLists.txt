@@ -48,9 +48,11 @@ sph_add_test(open_channel_tests LABELS physics
   SOURCES open_channel_test.cpp
   LIBS sph_solver)
 
+# Two runs to t U/c = 9 on 2 threads: about 190 s alone, 650 s beside the rest of the suite.
 sph_add_test(tic_stability_tests LABELS physics
   SOURCES tic_stability_test.cpp
-  LIBS sph_solver)
+  LIBS sph_solver
+  TIMEOUT 1200)
 
 sph_add_test(ftle_tests LABELS unit
   SOURCES ftle_test.cpp

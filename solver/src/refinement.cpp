@@ -120,27 +120,15 @@ void Refinement::change(Particles& p, const std::vector<std::uint32_t>& parents,
                         const std::unordered_set<std::int64_t>& merging) {
   if (parents.empty() && merging.empty()) return;
   std::vector<std::uint8_t> keep(p.size(), 1);
-  // The merging families' children go; their sums make the parents.
-  struct Sums {
-    double m = 0, volume = 0;
-    Vec momentum = Vec::Zero();
-    Vec moment = Vec::Zero();  // Σ m (r_c - r_parent), periodic
-  };
-  std::map<std::int64_t, Sums> sums;
+  // The merging families' children go; a merged parent takes their volume, and their mass,
+  // momentum and centre of mass, which follow_children() has just given the family.
+  std::map<std::int64_t, double> volume;
   if (!merging.empty()) {
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p.kind[i] != Kind::kFluid) continue;
       const auto up = parent_of_.find(p.id[i]);
       if (up == parent_of_.end() || !merging.count(up->second)) continue;
-      Sums& s = sums[up->second];
-      const Vec& r_parent = families_.at(up->second).r;
-      s.m += p.m[i];
-      s.volume += p.m[i] / p.rho[i];
-      s.momentum += p.m[i] * p.velocity(i);
-      for (int d = 0; d < kDim; ++d) {
-        s.moment[d] +=
-            p.m[i] * periodicity_.delta(d, p.r[static_cast<std::size_t>(d)][i] - r_parent[d]);
-      }
+      volume[up->second] += p.m[i] / p.rho[i];
       keep[i] = 0;
     }
   }
@@ -175,11 +163,9 @@ void Refinement::change(Particles& p, const std::vector<std::uint32_t>& parents,
   splits_ += static_cast<std::int64_t>(parents.size());
   // The merged parents come back (with fresh ids: an id is never reused) at their children's
   // centre of mass, which conserves it.
-  for (const auto& [id, s] : sums) {
+  for (const auto& [id, v] : volume) {
     const Family& f = families_.at(id);
-    Vec r = f.r + s.moment / s.m;
-    for (int d = 0; d < kDim; ++d) r[d] = periodicity_.wrap(d, r[d]);
-    const std::size_t j = p.add(r, s.momentum / s.m, s.m / s.volume, s.m, Kind::kFluid);
+    const std::size_t j = p.add(f.r, f.u, f.m / v, f.m, Kind::kFluid);
     p.level[j] = f.level;
     for (const std::int64_t c : f.children) parent_of_.erase(c);
     const auto up = parent_of_.find(id);
@@ -234,6 +220,7 @@ void Refinement::follow_children(const Particles& p) {
     f.r += s.moment / s.m;
     for (int d = 0; d < kDim; ++d) f.r[d] = periodicity_.wrap(d, f.r[d]);
     f.u = s.momentum / s.m;
+    f.m = s.m;  // less than at the split where some children left the domain
     const auto up = parent_of_.find(id);
     if (up != parent_of_.end()) add(up->second, s.m, f.r, f.u);
   }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <unordered_set>
 
 #include "sph/bodies.hpp"
@@ -115,11 +116,136 @@ void Refinement::initialise(Particles& particles, const Scene& scene, const Phys
   count_levels(particles);
 }
 
+void Refinement::leave_family(const Particles& p, std::size_t i) {
+  const auto up = parent_of_.find(p.id[i]);
+  if (up == parent_of_.end()) return;
+  for (auto& c : families_.at(up->second).children) {
+    if (c == p.id[i]) c = -1;
+  }
+  parent_of_.erase(up);
+}
+
+std::vector<Refinement::Coalescence> Refinement::gather_strays(
+    const Particles& p, const NeighbourSearch& nb, std::size_t rows,
+    const std::unordered_set<std::int64_t>& merging) const {
+  const auto buffer = [&](int k) { return support0_ / static_cast<double>(1 << k); };
+  const auto merging_child = [&](std::size_t i) {
+    const auto up = parent_of_.find(p.id[i]);
+    return up != parent_of_.end() && merging.count(up->second) > 0;
+  };
+  const auto distance2 = [&](std::size_t i, std::size_t j) {
+    double d2 = 0.0;
+    for (int d = 0; d < kDim; ++d) {
+      const double x = periodicity_.delta(
+          d, p.r[static_cast<std::size_t>(d)][i] - p.r[static_cast<std::size_t>(d)][j]);
+      d2 += x * x;
+    }
+    return d2;
+  };
+  enum : std::uint8_t { kFree, kStray, kTaken };
+  std::vector<std::uint8_t> state(rows, kFree);
+  std::vector<std::uint32_t> strays;
+  for (std::size_t i = 0; i < rows; ++i) {
+    const int k = p.level[i];
+    if (k == 0 || p.kind[i] != Kind::kFluid || merging_child(i)) continue;
+    if (regions_.distance(k, p.position(i)) <= 2.0 * buffer(k)) continue;
+    state[i] = kStray;
+    strays.push_back(static_cast<std::uint32_t>(i));
+  }
+  std::vector<Coalescence> groups;
+  std::vector<std::pair<double, std::uint32_t>> near;
+  for (const std::uint32_t i : strays) {
+    if (state[i] != kStray) continue;
+    const int k = p.level[i];
+    const double coarse_dx = dx_ / static_cast<double>(1 << (k - 1));
+    near.clear();
+    for (const std::uint32_t j : nb.neighbours(i)) {
+      if (j == i || j >= rows || state[j] != kStray || p.level[j] != k) continue;
+      const double d2 = distance2(i, j);
+      if (d2 < 2.25 * coarse_dx * coarse_dx) near.emplace_back(d2, j);
+    }
+    if (near.size() >= 3) {
+      std::partial_sort(near.begin(), near.begin() + 3, near.end());
+      Coalescence g{{i, near[0].second, near[1].second, near[2].second}, -1};
+      for (const std::uint32_t m : g.members) state[m] = kTaken;
+      groups.push_back(std::move(g));
+      continue;
+    }
+    if (regions_.distance(k, p.position(i)) <= 3.0 * buffer(k)) continue;
+    // Alone beyond three buffers: it joins its nearest free level k - 1 neighbour.
+    std::int64_t into = -1;
+    double best = std::numeric_limits<double>::max();
+    for (const std::uint32_t j : nb.neighbours(i)) {
+      if (j >= rows || state[j] != kFree || p.kind[j] != Kind::kFluid || p.level[j] != k - 1 ||
+          merging_child(j)) {
+        continue;
+      }
+      const double d2 = distance2(i, j);
+      if (d2 < best) best = d2, into = j;
+    }
+    if (into < 0) continue;
+    state[i] = kTaken;
+    state[static_cast<std::size_t>(into)] = kTaken;
+    groups.push_back({{i}, into});
+  }
+  return groups;
+}
+
 void Refinement::change(Particles& p, const std::vector<std::uint32_t>& parents,
                         const std::vector<Vec>& child_u, const std::vector<double>& child_rho,
-                        const std::unordered_set<std::int64_t>& merging) {
-  if (parents.empty() && merging.empty()) return;
+                        const std::unordered_set<std::int64_t>& merging,
+                        const std::vector<Coalescence>& strays) {
+  if (parents.empty() && merging.empty() && strays.empty()) return;
   std::vector<std::uint8_t> keep(p.size(), 1);
+  // The strays go; each group comes back as one coarser particle, or joins its neighbour `into`,
+  // with their mass, momentum, volume and centre of mass.
+  struct Coalesced {
+    Vec r = Vec::Zero();
+    Vec u = Vec::Zero();
+    double rho = 0.0;
+    double m = 0.0;
+    std::uint8_t level = 0;
+  };
+  std::vector<Coalesced> coalesced;
+  for (const Coalescence& g : strays) {
+    const std::size_t first = g.into >= 0 ? static_cast<std::size_t>(g.into) : g.members[0];
+    const Vec at = p.position(first);
+    double m = 0.0, volume = 0.0;
+    Vec moment = Vec::Zero(), momentum = Vec::Zero();
+    const auto add = [&](std::size_t i) {
+      m += p.m[i];
+      volume += p.m[i] / p.rho[i];
+      for (int d = 0; d < kDim; ++d) {
+        moment[d] += p.m[i] * periodicity_.delta(d, p.r[static_cast<std::size_t>(d)][i] - at[d]);
+      }
+      momentum += p.m[i] * p.velocity(i);
+    };
+    for (const std::uint32_t i : g.members) {
+      add(i);
+      keep[i] = 0;
+      leave_family(p, i);
+    }
+    if (g.into >= 0) add(first);
+    Coalesced c;
+    c.r = at + moment / m;
+    for (int d = 0; d < kDim; ++d) c.r[d] = periodicity_.wrap(d, c.r[d]);
+    c.u = momentum / m;
+    c.rho = m / volume;
+    c.m = m;
+    c.level = static_cast<std::uint8_t>(p.level[g.members[0]] - 1);
+    if (g.into < 0) {
+      coalesced.push_back(c);
+      ++coalesced_;
+      continue;
+    }
+    for (int d = 0; d < kDim; ++d) {
+      p.r[static_cast<std::size_t>(d)][first] = c.r[d];
+      p.u[static_cast<std::size_t>(d)][first] = c.u[d];
+    }
+    p.rho[first] = c.rho;
+    p.m[first] = c.m;
+    ++absorbed_;
+  }
   // The merging families' children go; a merged parent takes their volume, and their mass,
   // momentum and centre of mass, which follow_children() has just given the family.
   std::map<std::int64_t, double> volume;
@@ -149,6 +275,10 @@ void Refinement::change(Particles& p, const std::vector<std::uint32_t>& parents,
     families_[p.id[i]] = f;
   }
   p.compact(keep);
+  for (const Coalesced& c : coalesced) {
+    const std::size_t j = p.add(c.r, c.u, c.rho, c.m, Kind::kFluid);
+    p.level[j] = c.level;
+  }
   for (std::size_t s = 0; s < parents.size(); ++s) {
     Family& f = families_[parent_ids[s]];
     for (int c = 0; c < 4; ++c) {
@@ -212,7 +342,7 @@ void Refinement::follow_children(const Particles& p) {
   for (const auto& [minus_level, id] : order) {
     Family& f = families_.at(id);
     const auto it = sums.find(id);
-    if (it == sums.end() || !(it->second.m > 0.0)) {  // every child left the domain
+    if (it == sums.end() || !(it->second.m > 0.0)) {  // every child left the domain or strayed
       empty.push_back(id);
       continue;
     }
@@ -254,6 +384,13 @@ void Refinement::after_step(StageContext& ctx) {
     });
     if (children_active) merging.insert(id);
   }
+  // 2b. Strays that their families cannot merge coalesce outside their level.
+  const std::vector<Coalescence> strays = gather_strays(p, nb, ctx.rows, merging);
+  std::unordered_set<std::uint32_t> straying;
+  for (const Coalescence& g : strays) {
+    straying.insert(g.members.begin(), g.members.end());
+    if (g.into >= 0) straying.insert(static_cast<std::uint32_t>(g.into));
+  }
 
   // 3. Active particles entering a finer region split; values fitted before the set changes.
   std::vector<std::uint32_t> parents;
@@ -261,6 +398,7 @@ void Refinement::after_step(StageContext& ctx) {
     if (!wants_split(p, i)) continue;
     const auto up = parent_of_.find(p.id[i]);
     if (up != parent_of_.end() && merging.count(up->second)) continue;  // it is being merged
+    if (straying.count(static_cast<std::uint32_t>(i))) continue;
     parents.push_back(static_cast<std::uint32_t>(i));
   }
   std::vector<Vec> child_u(4 * parents.size());
@@ -286,8 +424,9 @@ void Refinement::after_step(StageContext& ctx) {
     }
   }
 
-  // 4. The set changes: children out, parents back, splitting particles into children.
-  change(p, parents, child_u, child_rho, merging);
+  // 4. The set changes: children out, parents back, strays coalesced, splitting particles into
+  // children.
+  change(p, parents, child_u, child_rho, merging, strays);
 }
 
 void Refinement::count_levels(const Particles& p) {
@@ -311,6 +450,8 @@ void Refinement::add_diagnostics(const StageContext& ctx,
   values.emplace_back("passive_particles", static_cast<double>(families_.size()));
   values.emplace_back("splits", static_cast<double>(splits_));
   values.emplace_back("merges", static_cast<double>(merges_));
+  values.emplace_back("strays_coalesced", static_cast<double>(coalesced_));
+  values.emplace_back("strays_absorbed", static_cast<double>(absorbed_));
 }
 
 void Refinement::add_to_summary(nlohmann::json& summary) const {
@@ -324,6 +465,8 @@ void Refinement::add_to_summary(nlohmann::json& summary) const {
       {"passive_particles", families_.size()},
       {"splits", splits_},
       {"merges", merges_},
+      {"strays_coalesced", coalesced_},
+      {"strays_absorbed", absorbed_},
       {"saving", active > 0 ? static_cast<double>(equivalent) / static_cast<double>(active) : 0.0},
   };
 }
@@ -364,6 +507,8 @@ void Refinement::save(Archive& a) const {
   a.put("family_m", m);
   a.put("splits", splits_);
   a.put("merges", merges_);
+  a.put("strays_coalesced", coalesced_);
+  a.put("strays_absorbed", absorbed_);
 }
 
 void Refinement::load(const Archive& a) {
@@ -393,6 +538,8 @@ void Refinement::load(const Archive& a) {
   }
   splits_ = a.integer("splits");
   merges_ = a.integer("merges");
+  coalesced_ = a.has("strays_coalesced") ? a.integer("strays_coalesced") : 0;
+  absorbed_ = a.has("strays_absorbed") ? a.integer("strays_absorbed") : 0;
 }
 
 }  // namespace sph

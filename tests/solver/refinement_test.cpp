@@ -1,7 +1,8 @@
 // Adaptive particle refinement (refinement.hpp): the regions' validation, splitting and merging
-// that conserve mass and momentum, passive parents that follow their children, a round trip through
-// two levels in a uniform flow, MLS across a level interface, the neighbour list by level, the
-// divergence at a level interface, and a bit-identical restart of a refined run.
+// that conserve mass and momentum, passive parents that follow their children, the strays of a
+// family that parted, a round trip through two levels in a uniform flow, MLS across a level
+// interface, the neighbour list by level, the divergence at a level interface, and a
+// bit-identical restart of a refined run.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -227,6 +228,52 @@ TEST(Refinement, APassiveParentIsWhereItsChildrenAre) {
   // there already, symmetric about it).
   EXPECT_GT(m_merged, 1.9 * m1);
   EXPECT_LT((merged / m_merged - centre).norm(), 0.02);
+}
+
+TEST(Refinement, AFamilyThatPartsStillLeavesTheFineLevel) {
+  // As before, but each family's lower children are carried 1.5 downstream and its upper ones
+  // 1.5 upstream, as a family split at a body's stagnation point parts on either side of it: the
+  // family's centre of mass stays in the circle and it never merges. Its children, strays four
+  // buffers out, must still coalesce into level 0, conserving mass and momentum.
+  nlohmann::json c = free_stream_case(0.1, 1.0);
+  c["initial"]["velocity"] = {0.0, 0.0};
+  c["refinement"] = {{{"level", 1}, {"circle", {{"centre", {2.0, 1.0}}, {"radius", 0.4}}}}};
+  c["scheme"]["shifting"] = false;
+  c["scheme"]["tic"] = false;  // every pair force antisymmetric
+  Simulation sim = make(c);
+  const std::size_t families = refinement_of(sim).passive_count();
+  ASSERT_GT(families, 30u);
+  Particles& p = sim.particles();
+  std::size_t moved = 0;
+  double scale = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != Kind::kFluid || p.level[i] != 1) continue;
+    // A parent at y = 0.05 + 0.1 j has its lower children at 0.025 + 0.1 j.
+    const bool lower = std::abs(std::fmod(p.r[1][i], 0.1) - 0.025) < 1e-9;
+    p.r[0][i] += lower ? 1.5 : -1.5;
+    p.u[0][i] = lower ? 0.3 : -0.1;
+    p.u[1][i] = lower ? 0.0 : 0.2;
+    scale += p.m[i] * p.velocity(i).norm();
+    ++moved;
+  }
+  ASSERT_EQ(moved, 4 * families);
+  const double m0 = mass(p);
+  const Vec p0 = momentum(p);
+  sim.step();
+  sim.step();  // the emptied families are dropped at the next step
+  const Refinement& r = refinement_of(sim);
+  EXPECT_EQ(r.merges(), 0);
+  EXPECT_EQ(r.splits(), 0);
+  EXPECT_EQ(r.passive_count(), 0u);
+  EXPECT_GT(r.coalesced(), static_cast<std::int64_t>(families) / 2);
+  EXPECT_EQ(4 * r.coalesced() + r.absorbed(), static_cast<std::int64_t>(moved));
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] == Kind::kFluid) {
+      EXPECT_EQ(p.level[i], 0) << i;
+    }
+  }
+  EXPECT_NEAR(mass(p) / m0 - 1.0, 0.0, 1e-13);
+  EXPECT_LT((momentum(p) - p0).norm(), 1e-14 * scale);
 }
 
 TEST(Refinement, AUniformFlowComesBackToItsLatticeAfterAPeriod) {

@@ -24,6 +24,16 @@
 // while their children left with the flow, never to merge (level-3 and -4 particles reached
 // the outlet, 20 D beyond their regions, and close pairs there cut Δt tenfold).
 //
+// Strays: a family whose children parted on either side of a body (split at its front
+// stagnation point) keeps its centre of mass in or at the body and never merges, while its
+// children flow on. An active level-k particle farther than two buffers from region k that its
+// family has not merged therefore coalesces with the 3 nearest such particles of its level
+// within 1.5 Δx_{k-1} into one level k - 1 particle (Σ m, Σ m u / Σ m, ρ = Σ m / Σ m/ρ, at their
+// centre of mass), as Vacondio et al. (2013) merge particles whatever their origin; beyond three
+// buffers, one that finds no such partners joins its nearest active level k - 1 neighbour. It
+// leaves its family, which then merges with the children it has left (or is dropped). Mass,
+// momentum and centre of mass stay conserved to round-off.
+//
 // The passive parents live in this module, outside the particles the passes compute; snapshots
 // hold them with active = 0 (inactive_particles()).
 #pragma once
@@ -74,6 +84,9 @@ class Refinement final : public Module {
   std::size_t passive_count() const { return families_.size(); }
   std::int64_t splits() const { return splits_; }
   std::int64_t merges() const { return merges_; }
+  // Strays coalesced in fours, and strays that joined a coarser neighbour.
+  std::int64_t coalesced() const { return coalesced_; }
+  std::int64_t absorbed() const { return absorbed_; }
   // Active fluid particles per level, coarsest first (as of t = 0 or the last sample; the run's
   // last step is always sampled).
   const std::vector<std::int64_t>& particles_by_level() const { return by_level_; }
@@ -90,14 +103,30 @@ class Refinement final : public Module {
     std::array<std::int64_t, 4> children{-1, -1, -1, -1};
   };
 
+  // Strays that leave the fine level (indices into the particles): `members` become one particle
+  // of the next coarser level, or join particle `into` where that is >= 0.
+  struct Coalescence {
+    std::vector<std::uint32_t> members;
+    std::int64_t into = -1;
+  };
+
   // Whether particle i (active, fluid) should split into the next level.
   bool wants_split(const Particles& p, std::size_t i) const;
+  // The strays among the active particles [0, rows), none of them a child of the families
+  // `merging`, grouped as the header says; deterministic (by index).
+  std::vector<Coalescence> gather_strays(const Particles& p, const NeighbourSearch& nb,
+                                         std::size_t rows,
+                                         const std::unordered_set<std::int64_t>& merging) const;
   // Splits the particles `parents` into children with the values `child_u`, `child_rho` (4 per
-  // parent, in order) and merges the families `merging`: the parents and the merged children
-  // are removed, the children and the merged parents appended.
+  // parent, in order), merges the families `merging` and coalesces the strays `strays`: the
+  // parents, the merged children and the strays are removed, the children, the merged parents
+  // and the coalesced strays appended.
   void change(Particles& p, const std::vector<std::uint32_t>& parents,
               const std::vector<Vec>& child_u, const std::vector<double>& child_rho,
-              const std::unordered_set<std::int64_t>& merging);
+              const std::unordered_set<std::int64_t>& merging,
+              const std::vector<Coalescence>& strays = {});
+  // Takes particle i out of its family (if any): its place there is emptied.
+  void leave_family(const Particles& p, std::size_t i);
   void count_levels(const Particles& p);
   // Moves each passive parent to its fluid's centre of mass with its mean velocity, and drops
   // the families whose children have all left the domain.
@@ -112,6 +141,8 @@ class Refinement final : public Module {
   std::unordered_map<std::int64_t, std::int64_t> parent_of_;  // a child's id -> its parent's
   std::int64_t splits_ = 0;
   std::int64_t merges_ = 0;
+  std::int64_t coalesced_ = 0;
+  std::int64_t absorbed_ = 0;
   double uniform_equivalent_ = 0.0;  // the fluid's volume / Δx_finest²
   std::vector<std::int64_t> by_level_;
   mutable Particles inactive_;  // the passive parents, for snapshots

@@ -34,6 +34,7 @@ add_library(sph_solver
   src/simulation.cpp
   src/snapshot_writer.cpp
   src/still_water.cpp
+  src/wall_repulsion.cpp
   src/walls.cpp
 )
 add_library(sph::solver ALIAS sph_solver)

@@ -12,6 +12,7 @@
 #include "sph/refinement.hpp"
 #include "sph/simulation.hpp"
 #include "sph/still_water.hpp"
+#include "sph/wall_repulsion.hpp"
 
 namespace sph {
 
@@ -38,6 +39,9 @@ Simulation assemble(const Scene& scene, RunOptions options) {
     if (bodies || !scene.input.walls.empty()) sim.add_module(make_ghost_boundary(scene, bodies));
   } else if (!scene.input.walls.empty()) {
     sim.add_module(make_wall_boundary(scene));
+  }
+  if (!scene.input.walls.empty() && scene.input.scheme.wall_repulsion) {
+    sim.add_module(std::make_unique<WallRepulsion>(scene));
   }
   if (scene.open_channel) sim.add_module(std::make_unique<OpenBoundary>(scene));
   if (scene.input.damping) sim.add_module(std::make_unique<Damping>(scene));

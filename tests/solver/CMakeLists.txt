@@ -57,3 +57,9 @@ sph_add_test(tic_stability_tests LABELS physics
 sph_add_test(ftle_tests LABELS unit
   SOURCES ftle_test.cpp
   LIBS sph_solver)
+
+# Two runs of the shipped dam break to t = 1.0 on 2 threads: about 70 s alone.
+sph_add_test(wall_repulsion_tests LABELS physics
+  SOURCES wall_repulsion_test.cpp
+  LIBS sph_solver
+  TIMEOUT 900)

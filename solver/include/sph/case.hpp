@@ -83,6 +83,7 @@ struct SchemeSpec {
   bool shifting_correction = false;  // Taylor-correct u and ρ of a shifted particle
   ViscousOperator viscous = ViscousOperator::kMonaghanGingold;
   double neighbour_skin = 0.25;  // Verlet skin of the neighbour list, in units of dx
+  bool wall_repulsion = true;    // the walls' short-range repulsion (wall_repulsion.hpp)
   bool operator==(const SchemeSpec&) const = default;
 };
 

@@ -13,7 +13,7 @@ namespace sph {
 
 WallRepulsion::WallRepulsion(const Scene& scene) : r0_(0.25 * scene.dx) {
   const double h_finest = scene.h / static_cast<double>(1 << scene.finest_level);
-  const double omega = 0.5 * scene.c0 / (scene.input.scheme.cfl * h_finest);
+  const double omega = scene.c0 / (scene.input.scheme.cfl * h_finest);
   stiffness_ = omega * omega;
   for (auto& sides : wall_) sides.fill(std::numeric_limits<double>::quiet_NaN());
   for (const WallSpec& w : scene.input.walls) {

@@ -1,21 +1,24 @@
 // A short-range repulsion from the tank's walls, reported as module `wall_repulsion`: a fluid
 // particle closer to a walled side than r0 = Δx_i / 4 is pushed back along the side's normal n
 // into the fluid by a linear spring,
-//   a = k (r0 - d) n,   k = (ω)²,   ω Δt_ac = 1/2,   Δt_ac = CFL h_finest / c0,
+//   a = k (r0 - d) n,   k = ω²,   ω Δt_ac = 1,   Δt_ac = CFL h_finest / c0,
 // a boundary force in the sense of Monaghan (1994, J. Comput. Phys. 110:399, §4), whose
 // Lennard-Jones law D [(r0/d)^12 - (r0/d)^4] / d this replaces: its stiffness grows without
 // bound as d falls, and with D = U_max², as Monaghan advises, a particle of the dam break went
 // in within one step of 8.5·10⁻⁴ s and came out at 90 m/s (blow-up at t = 1.39). The spring's
-// ω Δt stays at 1/2, inside RK4's stability limit, and its largest acceleration k r0 is what
+// ω Δt stays at 1, inside RK4's stability limit (2.8), and its largest acceleration k r0 is what
 // the time step's force limit then allows (0.25 √(h/a) = 0.7/ω).
 // Why it is needed: the fixed ghosts hold a fluid that presses on the wall, but nothing holds
 // a film whose pressure is zero. At a surge front on a dry floor the ghosts mirror air, and the
 // tip's particles sank to the floor under gravity and went through it: 1 282 put-backs on
-// dam_break.json, all of them particles sliding along the floor (or up the far wall) at
-// |u_n| ~ 0.01 m/s, less than 0.2 Δx deep. The first layer of a fluid at rest sits at Δx/2 and
-// never feels the spring; under gravity a tip rests g/k below r0 (4·10⁻⁵ m on the dam break);
-// the spring stops a particle that reaches r0 at up to ω r0 (2.6 m/s there); faster ones are
-// the pressure's to stop, as before. The force is conservative (potential ½ k (r0 - d)²).
+// dam_break.json, all of them particles sliding along the floor at |u_n| ~ 0.01 m/s, less than
+// 0.2 Δx deep. The first layer of a fluid at rest sits at Δx/2 and never feels the spring;
+// under gravity a tip rests g/k below r0 (10⁻⁵ m on the dam break); the spring stops a particle
+// that reaches r0 at up to ω r0 (5 m/s there); faster ones are the pressure's to stop, as
+// before. The force is conservative (potential ½ k (r0 - d)²). Measured (put-backs, dam break /
+// Buchner): none 1 282 / 4 482; ω Δt = 1/2: 0 / 252; 1 (kept): 0 / 16; 3/2: – / 4. What is left
+// on Buchner are splash particles glued to a wall by their negative pressure (ρ = 0.991 ρ0),
+// whose mirrored ghosts attract them harder than the spring pushes within its stability limit.
 // On by default where a case has walls (`scheme.wall_repulsion`); the put-back of a particle
 // that still crosses a wall (ghost_boundary.hpp) stays as an alarm, `wall_reflections`.
 // Bodies do not have it yet.

@@ -10,8 +10,14 @@
 #include "sph/stage_fields.hpp"
 
 namespace sph {
+namespace {
 
-WallRepulsion::WallRepulsion(const Scene& scene) : r0_(0.25 * scene.dx) {
+// The spring's reach r0 in units of the particle's Δx.
+constexpr double kReach = 0.25;
+
+}  // namespace
+
+WallRepulsion::WallRepulsion(const Scene& scene) : r0_(kReach * scene.dx) {
   const double h_finest = scene.h / static_cast<double>(1 << scene.finest_level);
   const double omega = scene.c0 / (scene.input.scheme.cfl * h_finest);
   stiffness_ = omega * omega;
@@ -49,13 +55,13 @@ void WallRepulsion::add_diagnostics(const StageContext& ctx,
   double nearest = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < ctx.rows; ++i) {
     if (p.kind[i] != Kind::kFluid) continue;
-    const double dx_i = 4.0 * r0_ / static_cast<double>(1 << p.level[i]);
+    const double dx_i = r0_ / (kReach * static_cast<double>(1 << p.level[i]));
     for (std::size_t d = 0; d < kDim; ++d) {
       for (int side = 0; side < 2; ++side) {
         const double gap = side == 0 ? p.r[d][i] - wall_[d][0] : wall_[d][1] - p.r[d][i];
         if (!(gap < std::numeric_limits<double>::infinity())) continue;  // NaN: no wall there
         nearest = std::min(nearest, gap / dx_i);
-        close += gap < 0.25 * dx_i ? 1 : 0;
+        close += gap < kReach * dx_i ? 1 : 0;
       }
     }
   }
@@ -67,7 +73,7 @@ void WallRepulsion::add_diagnostics(const StageContext& ctx,
 
 void WallRepulsion::add_to_summary(nlohmann::json& summary) const {
   summary["wall_repulsion"] = {
-      {"stiffness", stiffness_}, {"r0_over_dx", 0.25}, {"repelled_at_last_sample", closest_}};
+      {"stiffness", stiffness_}, {"r0_over_dx", kReach}, {"repelled_at_last_sample", closest_}};
   // The smallest distance of a fluid particle from a wall at any sample, in its Δx.
   if (std::isfinite(min_distance_)) {
     summary["wall_repulsion"]["min_distance_over_dx"] = min_distance_;

@@ -38,7 +38,7 @@ TEST(WallRepulsion, NoParticleCrossesTheFloorOfTheDamBreak) {
   // The tip rests above the floor, inside the spring's reach r0 = Δx/4 but not on the floor.
   const double nearest = with["wall_repulsion"]["min_distance_over_dx"].get<double>();
   EXPECT_GT(nearest, 0.1);
-  EXPECT_LT(nearest, 0.25);
+  EXPECT_LT(nearest, with["wall_repulsion"]["r0_over_dx"].get<double>());
 
   const nlohmann::json without = wall_reflections(false);
   EXPECT_FALSE(without.contains("wall_repulsion"));

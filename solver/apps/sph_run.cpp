@@ -1,14 +1,18 @@
 // sph-run: runs one case to its end time and writes the results folder.
 //   sph-run CASE.json --out DIR [--set KEY=VALUE ...] [--threads N] [--restart FILE]
-// Exit status: 0 success, 1 the run failed (blow-up), 2 invalid case or command line.
+// Exit status: 0 success, 1 the run failed (blow-up), 2 invalid case or command line, 3 stopped
+// by SIGINT or SIGTERM: the step ends, then the checkpoint and a partial summary.json are
+// written, and --restart DIR/checkpoint.h5 goes on from there.
 #include <fmt/format.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <iostream>
 
 #include "progress_printer.hpp"
+#include "sph/atomic_file.hpp"
 #include "sph/case.hpp"
 #include "sph/case_error.hpp"
 #include "sph/json_file.hpp"
@@ -21,6 +25,13 @@ namespace {
 
 constexpr int kExitFailed = 1;
 constexpr int kExitUsage = 2;
+constexpr int kExitStopped = 3;
+
+// The run's control, for the signal handler (a lock-free atomic store is async-signal-safe).
+sph::RunControl* g_control = nullptr;
+extern "C" void request_stop(int) {
+  if (g_control != nullptr) g_control->suspend.store(true);
+}
 
 // On a restart only the end time and the output intervals may change.
 void check_restart_overrides(const std::vector<std::string>& sets) {
@@ -108,13 +119,29 @@ int main(int argc, char** argv) {
                fmt::join(sim->module_names(), ", "));
   sph::ProgressPrinter printer(stderr);
   sph::RunControl control;
+  g_control = &control;
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+  sph::RunOutcome outcome = sph::RunOutcome::kFinished;
   try {
-    sim->run(printer, control);
+    outcome = sim->run(printer, control);
   } catch (const std::exception& e) {
     fmt::print(stderr, "run failed: {}\n", e.what());
     return kExitFailed;
   }
   const nlohmann::json s = sim->summary();
+  if (outcome == sph::RunOutcome::kSuspended) {
+    try {
+      sph::write_file_atomically(std::filesystem::path(out_dir) / "summary.json", s.dump(2) + "\n");
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "error: {}\n", e.what());
+    }
+    fmt::print(stderr,
+               "stopped at t = {:.6g} (step {}): the partial summary and checkpoint.h5 are in {}; "
+               "go on with --restart {}/checkpoint.h5 --out {}\n",
+               sim->time(), sim->steps(), out_dir, out_dir, out_dir);
+    return kExitStopped;
+  }
   fmt::print(stderr, "done: {} steps in {:.3g} s, {:.3g} pair interactions/s; results in {}\n",
              s["steps"].get<long>(), s["wall_s"].get<double>(),
              s["interactions_per_s"].get<double>(), out_dir);

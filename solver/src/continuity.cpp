@@ -93,6 +93,12 @@ SPH_HOT_LOOP void uniform_renormalisation(const Particles& particles,
                                           std::size_t hi, StageFields& fields) {
   renormalise_rows(particles, pairs, lo, hi, fields);
 }
+// The refined one likewise.
+SPH_HOT_LOOP void level_renormalisation(const Particles& particles,
+                                        const PairView<LevelSmoothing>& pairs, std::size_t lo,
+                                        std::size_t hi, StageFields& fields) {
+  renormalise_rows(particles, pairs, lo, hi, fields);
+}
 
 }  // namespace
 
@@ -108,7 +114,7 @@ void compute_renormalisation(const Particles& particles, const NeighbourSearch& 
       if constexpr (std::is_same_v<std::decay_t<decltype(pairs)>, PairView<UniformSmoothing>>) {
         uniform_renormalisation(particles, pairs, lo, hi, fields);
       } else {
-        renormalise_rows(particles, pairs, lo, hi, fields);
+        level_renormalisation(particles, pairs, lo, hi, fields);
       }
     });
   });

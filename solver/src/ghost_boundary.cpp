@@ -110,7 +110,8 @@ void GhostBoundary::rebuild_lists(const StageContext& ctx) {
     const int lg = ghosts_[k].level;
     const double xg = x[g], yg = y[g];
     bool seen = false;
-    nb.for_each_candidate(Vec(xg, yg), nb.pair_radius(0, lg), [&](std::uint32_t j) {
+    const auto list_reach = [&](int l) { return nb.pair_radius(l, lg); };
+    nb.for_each_candidate_by_level(Vec(xg, yg), list_reach, [&](std::uint32_t j) {
       if (seen || kind[j] != Kind::kFluid) return;
       const double dx = per.delta(0, x[j] - xg), dy = per.delta(1, y[j] - yg);
       const double r = nb.pair_radius(level[j], lg);

@@ -81,7 +81,7 @@ template <bool kSeparateViscous, class Pairs>
   return total;
 }
 
-// The single-resolution loops, multi-versioned (hot_loop.hpp).
+// The loops, multi-versioned (hot_loop.hpp), for each smoothing.
 using UniformPairs = PairView<UniformSmoothing>;
 SPH_HOT_LOOP std::uint64_t uniform_rates(const Particles& particles, const UniformPairs& pairs,
                                          const Physics& physics, std::size_t lo, std::size_t hi,
@@ -94,6 +94,17 @@ SPH_HOT_LOOP std::uint64_t uniform_rates_separate(const Particles& particles,
                                                   StageFields& fields) {
   return rates_rows<true>(particles, pairs, physics, lo, hi, fields);
 }
+using LevelPairs = PairView<LevelSmoothing>;
+SPH_HOT_LOOP std::uint64_t level_rates(const Particles& particles, const LevelPairs& pairs,
+                                       const Physics& physics, std::size_t lo, std::size_t hi,
+                                       StageFields& fields) {
+  return rates_rows<false>(particles, pairs, physics, lo, hi, fields);
+}
+SPH_HOT_LOOP std::uint64_t level_rates_separate(const Particles& particles, const LevelPairs& pairs,
+                                                const Physics& physics, std::size_t lo,
+                                                std::size_t hi, StageFields& fields) {
+  return rates_rows<true>(particles, pairs, physics, lo, hi, fields);
+}
 
 template <class Pairs>
 std::uint64_t rows_of(const Particles& particles, const Pairs& pairs, const Physics& physics,
@@ -103,8 +114,8 @@ std::uint64_t rows_of(const Particles& particles, const Pairs& pairs, const Phys
     return separate ? uniform_rates_separate(particles, pairs, physics, lo, hi, fields)
                     : uniform_rates(particles, pairs, physics, lo, hi, fields);
   } else {
-    return separate ? rates_rows<true>(particles, pairs, physics, lo, hi, fields)
-                    : rates_rows<false>(particles, pairs, physics, lo, hi, fields);
+    return separate ? level_rates_separate(particles, pairs, physics, lo, hi, fields)
+                    : level_rates(particles, pairs, physics, lo, hi, fields);
   }
 }
 

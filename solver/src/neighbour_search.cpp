@@ -21,66 +21,98 @@ NeighbourSearch::NeighbourSearch(const Vec& lo, const Vec& hi, const Periodicity
     throw std::invalid_argument(fmt::format("refinement level {} is out of [0, 8]", finest_));
   }
   const auto support_of = [&](int k) { return support / static_cast<double>(1 << k); };
-  // Cells as large as the finest pair's radius; each level scans the rings its coarsest pair
-  // (with level 0) needs. With one level, cells of half the radius: the 5 x 5 cells around a
-  // particle cover 6.25 r² where 3 x 3 cover 9 r², a third fewer candidates to test (a
-  // refined run's coarse particles would scan four times as many, mostly empty, cells).
-  const double cells_per_radius = finest_ == 0 ? 2.0 : 1.0;
-  const double cell = (0.5 * (support_of(finest_) + support_of(finest_)) + skin) / cells_per_radius;
   for (int k = 0; k <= finest_; ++k) {
     for (int l = 0; l <= finest_; ++l) {
       const double radius = 0.5 * (support_of(k) + support_of(l)) + skin;
       pair_radius2_[static_cast<std::size_t>(k * kLevels + l)] = radius * radius;
     }
-    rings_[static_cast<std::size_t>(k)] =
-        static_cast<int>(std::ceil((0.5 * (support_of(k) + support) + skin) / cell - 1e-12));
   }
-  point_rings_ = static_cast<int>(std::ceil(radius_ / cell - 1e-12));
+  grids_.resize(static_cast<std::size_t>(finest_ + 1));
+  for (int l = 0; l <= finest_; ++l) {
+    Grid& g = grids_[static_cast<std::size_t>(l)];
+    g.level = l;
+    const double cell = 0.5 * pair_radius(l, l);
+    for (int d = 0; d < kDim; ++d) {
+      const auto k = static_cast<std::size_t>(d);
+      const double extent = hi[d] - lo[d];
+      g.cells[k] = std::max(1, static_cast<int>(std::floor(extent / cell)));
+      g.inv_cell[k] = g.cells[k] / extent;
+    }
+    for (int k = 0; k <= finest_; ++k) {
+      rings_[static_cast<std::size_t>(k * kLevels + l)] = point_rings(g, pair_radius(k, l));
+    }
+  }
+  // The box must hold the coarsest list radius twice over (and a cell): a pair then meets by
+  // one image only.
+  const Grid& coarsest = grids_.front();
+  const int rings = point_rings(coarsest, radius_);
   for (int d = 0; d < kDim; ++d) {
     const auto k = static_cast<std::size_t>(d);
-    const double extent = hi[d] - lo[d];
-    const int n = std::max(1, static_cast<int>(std::floor(extent / cell)));
-    if (periodicity_.periodic(d) && n < 2 * point_rings_ + 1) {
+    if (periodicity_.periodic(d) && coarsest.cells[k] < 2 * rings + 1) {
+      const double extent = hi[d] - lo[d];
       throw std::invalid_argument(fmt::format(
           "the periodic box is {} long along axis {}, less than the {} cells of the search ({}): "
           "use a smaller dx or a larger domain",
-          extent, d, 2 * point_rings_ + 1, (2 * point_rings_ + 1) * cell));
+          extent, d, 2 * rings + 1, (2 * rings + 1) * extent / coarsest.cells[k]));
     }
-    cells_[k] = n;
-    inv_cell_[k] = n / extent;
   }
 }
 
-int NeighbourSearch::cell_coordinate(int d, double x) const {
+int NeighbourSearch::cell_coordinate(const Grid& g, int d, double x) const {
   const auto k = static_cast<std::size_t>(d);
-  double s = (x - lo_[d]) * inv_cell_[k];
+  double s = (x - lo_[d]) * g.inv_cell[k];
   if (periodicity_.periodic(d)) {
-    s -= cells_[k] * std::floor(s / cells_[k]);
+    s -= g.cells[k] * std::floor(s / g.cells[k]);
   }
   const int c = static_cast<int>(std::floor(s));
-  return std::clamp(c, 0, cells_[k] - 1);
+  return std::clamp(c, 0, g.cells[k] - 1);
 }
 
-std::size_t NeighbourSearch::cell_of(const std::array<std::vector<double>, kDim>& r,
-                                     std::size_t i) const {
-  static_assert(kDim == 2);
-  return static_cast<std::size_t>(cell_coordinate(1, r[1][i])) * cells_[0] +
-         cell_coordinate(0, r[0][i]);
+namespace {
+
+// The bits of v spread to the even bits (Morton order).
+std::uint64_t spread_bits(std::uint32_t v) {
+  std::uint64_t x = v;
+  x = (x | (x << 16)) & 0x0000ffff0000ffffull;
+  x = (x | (x << 8)) & 0x00ff00ff00ff00ffull;
+  x = (x | (x << 4)) & 0x0f0f0f0f0f0f0f0full;
+  x = (x | (x << 2)) & 0x3333333333333333ull;
+  x = (x | (x << 1)) & 0x5555555555555555ull;
+  return x;
 }
+
+}  // namespace
 
 std::vector<std::uint32_t> NeighbourSearch::cell_order(const Particles& p, std::size_t begin,
                                                        std::size_t end) const {
-  const std::size_t ncells = static_cast<std::size_t>(cells_[0]) * cells_[1];
+  static_assert(kDim == 2);
+  std::vector<std::uint32_t> order(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
+  if (finest_ > 0) {
+    // Refined: the Morton order of the finest grid's cells, whatever the level, so that the
+    // neighbours of a particle at a level interface sit near it in memory too.
+    const Grid& g = grids_.back();
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> key(end - begin);
+    for (std::size_t i = begin; i < end; ++i) {
+      const auto cx = static_cast<std::uint32_t>(cell_coordinate(g, 0, p.r[0][i]));
+      const auto cy = static_cast<std::uint32_t>(cell_coordinate(g, 1, p.r[1][i]));
+      key[i - begin] = {spread_bits(cx) | (spread_bits(cy) << 1), static_cast<std::uint32_t>(i)};
+    }
+    std::sort(key.begin(), key.end());
+    for (std::size_t i = begin; i < end; ++i) order[i] = key[i - begin].second;
+    return order;
+  }
+  const Grid& g = grids_.front();
+  const std::size_t ncells = static_cast<std::size_t>(g.cells[0]) * g.cells[1];
   std::vector<std::uint32_t> count(ncells + 1, 0);
   std::vector<std::uint32_t> cell(end - begin);
   for (std::size_t i = begin; i < end; ++i) {
-    cell[i - begin] = static_cast<std::uint32_t>(cell_of(p.r, i));
+    cell[i - begin] = static_cast<std::uint32_t>(
+        static_cast<std::size_t>(cell_coordinate(g, 1, p.r[1][i])) * g.cells[0] +
+        cell_coordinate(g, 0, p.r[0][i]));
     ++count[cell[i - begin] + 1];
   }
   for (std::size_t c = 0; c < ncells; ++c) count[c + 1] += count[c];
-  std::vector<std::uint32_t> order(p.size());
-  for (std::size_t i = 0; i < begin; ++i) order[i] = static_cast<std::uint32_t>(i);
-  for (std::size_t i = end; i < p.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
   for (std::size_t i = begin; i < end; ++i) {
     order[begin + count[cell[i - begin]]++] = static_cast<std::uint32_t>(i);
   }
@@ -94,60 +126,54 @@ void NeighbourSearch::build(const Particles& p, std::size_t rows) {
 }
 
 void NeighbourSearch::sort_into_cells(const std::array<std::vector<double>, kDim>& r) {
-  // Counting sort of all particles by cell (stable: increasing index within a cell).
-  const std::size_t n = r[0].size();
-  const std::size_t ncells = static_cast<std::size_t>(cells_[0]) * cells_[1];
-  cell_.resize(n);
-  cell_start_.assign(ncells + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    cell_[i] = static_cast<std::uint32_t>(cell_of(r, i));
-    ++cell_start_[cell_[i] + 1];
-  }
-  for (std::size_t c = 0; c < ncells; ++c) cell_start_[c + 1] += cell_start_[c];
-  sorted_.resize(n);
-  std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) sorted_[fill[cell_[i]]++] = static_cast<std::uint32_t>(i);
-}
-
-template <class Within, class Visit>
-void NeighbourSearch::scan_cells(const std::array<std::vector<double>, kDim>& r, std::size_t i,
-                                 int rings, Within&& within, Visit&& visit) const {
   static_assert(kDim == 2);
-  const double* x = r[0].data();
-  const double* y = r[1].data();
-  const int cx0 = static_cast<int>(cell_[i] % cells_[0]);
-  const int cy0 = static_cast<int>(cell_[i] / cells_[0]);
-  for (int oy = -rings; oy <= rings; ++oy) {
-    const int cy = neighbour_cell(1, cy0 + oy);
-    if (cy < 0) continue;
-    for (int ox = -rings; ox <= rings; ++ox) {
-      const int cx = neighbour_cell(0, cx0 + ox);
-      if (cx < 0) continue;
-      const std::size_t c = static_cast<std::size_t>(cy) * cells_[0] + cx;
-      for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-        const std::uint32_t j = sorted_[k];
-        if (j == i) continue;
-        const double dx = periodicity_.delta(0, x[j] - x[i]);
-        const double dy = periodicity_.delta(1, y[j] - y[i]);
-        if (within(j, dx * dx + dy * dy)) visit(j);
-      }
-    }
+  // Counting sort of all particles by level and cell (stable: increasing index within a cell).
+  const std::size_t n = r[0].size();
+  cell_.resize(n);
+  for (Grid& g : grids_) {
+    g.start.assign(static_cast<std::size_t>(g.cells[0]) * g.cells[1] + 1, 0);
+    g.used_lo = g.cells;
+    g.used_hi = {-1, -1};
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    Grid& g = grids_[grid_of(i)];
+    const int cx = cell_coordinate(g, 0, r[0][i]);
+    const int cy = cell_coordinate(g, 1, r[1][i]);
+    g.used_lo = {std::min(g.used_lo[0], cx), std::min(g.used_lo[1], cy)};
+    g.used_hi = {std::max(g.used_hi[0], cx), std::max(g.used_hi[1], cy)};
+    cell_[i] = static_cast<std::uint32_t>(static_cast<std::size_t>(cy) * g.cells[0] + cx);
+    ++g.start[cell_[i] + 1];
+  }
+  std::vector<std::vector<std::uint32_t>> fill(grids_.size());
+  for (std::size_t k = 0; k < grids_.size(); ++k) {
+    Grid& g = grids_[k];
+    for (std::size_t c = 0; c + 1 < g.start.size(); ++c) g.start[c + 1] += g.start[c];
+    g.sorted.resize(g.start.back());
+    fill[k].assign(g.start.begin(), g.start.end() - 1);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = grid_of(i);
+    grids_[k].sorted[fill[k][cell_[i]]++] = static_cast<std::uint32_t>(i);
   }
 }
 
 template <class Visit>
 void NeighbourSearch::scan(const std::array<std::vector<double>, kDim>& r, std::size_t i,
                            Visit&& visit) const {
-  if (finest_ == 0) {
-    const double r2max = radius_ * radius_;
-    scan_cells(
-        r, i, rings_[0], [r2max](std::uint32_t, double d2) { return d2 < r2max; }, visit);
-    return;
+  const double* x = r[0].data();
+  const double* y = r[1].data();
+  const double xi = x[i], yi = y[i];
+  const std::size_t k = grid_of(i);
+  for (const Grid& g : grids_) {
+    const std::size_t kl = k * kLevels + static_cast<std::size_t>(g.level);
+    const double r2max = pair_radius2_[kl];
+    scan_grid(g, xi, yi, rings_[kl], [&](std::uint32_t j) {
+      if (j == i) return;
+      const double dx = periodicity_.delta(0, x[j] - xi);
+      const double dy = periodicity_.delta(1, y[j] - yi);
+      if (dx * dx + dy * dy < r2max) visit(j);
+    });
   }
-  const std::size_t li = level_[i];
-  const double* r2max = pair_radius2_.data() + li * kLevels;
-  scan_cells(
-      r, i, rings_[li], [&](std::uint32_t j, double d2) { return d2 < r2max[level_[j]]; }, visit);
 }
 
 namespace {
@@ -256,13 +282,15 @@ void NeighbourSearch::update(const Particles& p, std::span<const std::uint32_t> 
   ++updates_;
 }
 
-void NeighbourSearch::restore(const std::array<std::vector<double>, kDim>& positions,
+void NeighbourSearch::restore(const Particles& p,
+                              const std::array<std::vector<double>, kDim>& positions,
                               std::vector<std::uint32_t> offsets,
                               std::vector<std::uint32_t> indices, std::size_t builds,
                               std::size_t updates) {
-  if (offsets.empty() || offsets.back() != indices.size()) {
+  if (offsets.empty() || offsets.back() != indices.size() || positions[0].size() != p.size()) {
     throw std::invalid_argument("the checkpoint's neighbour list is inconsistent");
   }
+  level_ = p.level.data();
   sort_into_cells(positions);
   built_at_ = positions;
   offsets_ = std::move(offsets);

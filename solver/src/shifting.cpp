@@ -139,7 +139,7 @@ template <bool kCorrect, class Pairs>
   return largest;
 }
 
-// The single-resolution loops, multi-versioned (hot_loop.hpp).
+// The loops, multi-versioned (hot_loop.hpp), one pair for each smoothing.
 using UniformPairs = PairView<UniformSmoothing>;
 SPH_HOT_LOOP double uniform_shift(const ShiftTask& task, const UniformPairs& pairs, std::size_t lo,
                                   std::size_t hi) {
@@ -147,6 +147,16 @@ SPH_HOT_LOOP double uniform_shift(const ShiftTask& task, const UniformPairs& pai
 }
 SPH_HOT_LOOP double uniform_shift_corrected(const ShiftTask& task, const UniformPairs& pairs,
                                             std::size_t lo, std::size_t hi) {
+  return shift_rows<true>(task, pairs, lo, hi);
+}
+// The refined loops likewise: a run with levels spends most of its time in them too.
+using LevelPairs = PairView<LevelSmoothing>;
+SPH_HOT_LOOP double level_shift(const ShiftTask& task, const LevelPairs& pairs, std::size_t lo,
+                                std::size_t hi) {
+  return shift_rows<false>(task, pairs, lo, hi);
+}
+SPH_HOT_LOOP double level_shift_corrected(const ShiftTask& task, const LevelPairs& pairs,
+                                          std::size_t lo, std::size_t hi) {
   return shift_rows<true>(task, pairs, lo, hi);
 }
 
@@ -157,7 +167,7 @@ double rows_of(const ShiftTask& task, const Pairs& pairs, std::size_t lo, std::s
     return correct ? uniform_shift_corrected(task, pairs, lo, hi)
                    : uniform_shift(task, pairs, lo, hi);
   } else {
-    return correct ? shift_rows<true>(task, pairs, lo, hi) : shift_rows<false>(task, pairs, lo, hi);
+    return correct ? level_shift_corrected(task, pairs, lo, hi) : level_shift(task, pairs, lo, hi);
   }
 }
 

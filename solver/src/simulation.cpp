@@ -579,6 +579,7 @@ nlohmann::json Simulation::summary() const {
       {"steps", step_},
       {"end_time", scene_.input.end_time},
       {"t", t_},
+      {"finished", finished()},
       {"wall_s", wall_s},
       {"threads", options_.threads > 0 ? options_.threads : omp_get_max_threads()},
       {"pair_interactions", pairs_},
@@ -742,7 +743,7 @@ void Simulation::restore(const CheckpointData& data) {
     const auto as_u32 = [](const std::vector<std::int64_t>& v) {
       return std::vector<std::uint32_t>(v.begin(), v.end());
     };
-    neighbours_.restore({a.doubles("neighbours_x"), a.doubles("neighbours_y")},
+    neighbours_.restore(particles_, {a.doubles("neighbours_x"), a.doubles("neighbours_y")},
                         as_u32(a.integers("neighbour_offsets")),
                         as_u32(a.integers("neighbour_indices")),
                         static_cast<std::size_t>(a.integer("neighbour_builds")),

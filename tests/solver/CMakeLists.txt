@@ -63,3 +63,9 @@ sph_add_test(wall_repulsion_tests LABELS physics
   SOURCES wall_repulsion_test.cpp
   LIBS sph_solver
   TIMEOUT 900)
+
+# sph-run itself: SIGTERM ends a run with a checkpoint and a partial summary; a restart finishes.
+add_test(NAME sph_run.StopsOnSigtermAndResumes
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sph_run_stop.sh $<TARGET_FILE:sph-run> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/sph_run_stop)
+set_tests_properties(sph_run.StopsOnSigtermAndResumes PROPERTIES LABELS unit TIMEOUT 300)

@@ -442,6 +442,49 @@ TEST(Refinement, TheNeighbourListByLevelHoldsEveryPairWithinItsSupport) {
   check();
 }
 
+TEST(Refinement, PointQueriesByLevelVisitEveryParticleWithinItsLevelsReach) {
+  // Each level has its own grid: a point query visits, in each, the particles within the reach
+  // asked for that level (and some beyond), each once, whatever the point's place.
+  const double support = 0.2, skin = 0.02;
+  const Vec lo(0, 0), hi(2, 2);
+  const Periodicity per(lo, hi, {true, false});
+  NeighbourSearch search(lo, hi, per, support, skin, 2);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 2.0), v(0.8, 1.2);
+  Particles p;
+  for (int k = 0; k < 900; ++k) {
+    // Level 2 only in a band 0.8 < y < 1.2, as a refined region would hold it.
+    const int level = k % 3;
+    const std::size_t i =
+        p.add(Vec(u(rng), level == 2 ? v(rng) : u(rng)), Vec::Zero(), 1.0, 1.0, Kind::kFluid);
+    p.level[i] = static_cast<std::uint8_t>(level);
+  }
+  search.build(p, p.size());
+  const auto reach = [&](int l) { return search.pair_radius(l, 2); };
+  for (int q = 0; q < 200; ++q) {
+    const Vec at(u(rng), u(rng));
+    std::vector<int> seen(p.size(), 0);
+    search.for_each_candidate_by_level(at, reach, [&](std::uint32_t j) { ++seen[j]; });
+    std::vector<int> all(p.size(), 0);
+    search.for_each_candidate(at, search.radius(), [&](std::uint32_t j) { ++all[j]; });
+    for (std::size_t j = 0; j < p.size(); ++j) {
+      ASSERT_LE(seen[j], 1) << "particle " << j << " visited twice";
+      ASSERT_LE(all[j], 1) << "particle " << j << " visited twice";
+      const double dx = per.delta(0, p.r[0][j] - at[0]), dy = p.r[1][j] - at[1];
+      const double d = std::sqrt(dx * dx + dy * dy);
+      if (d < reach(p.level[j])) ASSERT_EQ(seen[j], 1) << "query " << q << " missed " << j;
+      if (d < search.radius()) ASSERT_EQ(all[j], 1) << "query " << q << " missed " << j;
+    }
+  }
+  // The cell order of a refined run is a permutation of the range it sorts.
+  const auto order = search.cell_order(p, 100, 800);
+  std::vector<std::uint32_t> sorted(order.begin(), order.end());
+  std::sort(sorted.begin(), sorted.end());
+  for (std::uint32_t i = 0; i < p.size(); ++i) ASSERT_EQ(sorted[i], i);
+  for (std::uint32_t i = 0; i < 100; ++i) EXPECT_EQ(order[i], i);
+  for (std::uint32_t i = 800; i < p.size(); ++i) EXPECT_EQ(order[i], i);
+}
+
 // A cylinder in a level-2 band of a channel at dx = 0.2: its ghosts, and the fluid around it, are
 // those of the same channel run uniformly at dx / 4 = 0.05.
 TEST(Refinement, ABodyInARefinedBandHasTheBandsGhostsAndFluid) {

@@ -4,10 +4,16 @@
 // candidates beyond the support. O(N) to build, deterministic order: cells are scanned in a
 // fixed order and each cell lists its particles by increasing index.
 //
+// The cells are half the list radius: the 5 x 5 cells around a particle cover 6.25 r² where
+// 3 x 3 cells of the radius cover 9 r², a third fewer candidates to test.
+//
 // With refinement levels (smoothing.hpp: h_k = h_0 / 2^k, pair supports by the mean rule) a pair
 // (i, j) is listed when closer than its own support (s_k + s_l)/2 plus the skin, so a fine
-// particle's row is no longer than it needs; the cells are sized for the finest pair, and a
-// particle scans as many rings of them as its coarsest pair needs.
+// particle's row is no longer than it needs. Each level has its own grid, of half its own list
+// radius, over the cells its particles occupy: a particle of level k scans in level l's grid the
+// rings the pair (k, l) needs, so no level pays for another's cells, and a level whose particles
+// are elsewhere costs nothing (one grid sized for the finest pair made a coarse particle scan
+// 23 x 23 cells, most of them empty).
 //
 // A change of the particle set (open boundaries, later splitting and merging) is followed by
 // update() instead of a build: the kept particles keep their rows and reference positions, an
@@ -30,13 +36,14 @@ namespace sph {
 class NeighbourSearch {
  public:
   // The cells cover [lo, hi]; particles outside it along a non-periodic axis are put in the
-  // edge cells. Along a periodic axis the box must hold at least three cells.
+  // edge cells. Along a periodic axis the box must hold at least five cells of every grid.
   // `support`: the coarsest level's kernel support; `finest_level` > 0 lists pairs by level.
   NeighbourSearch(const Vec& lo, const Vec& hi, const Periodicity& periodicity, double support,
                   double skin, int finest_level = 0);
 
-  // The order that sorts the particles [begin, end) by cell (row-major), as absolute indices;
-  // the particles outside the range keep their places.
+  // The order that sorts the particles [begin, end) by cell (row-major; with levels, the
+  // Morton order of the finest cells), as absolute indices; the particles outside the range
+  // keep their places.
   std::vector<std::uint32_t> cell_order(const Particles& p, std::size_t begin,
                                         std::size_t end) const;
 
@@ -51,8 +58,9 @@ class NeighbourSearch {
   // row count. The rows of kept particles keep their pairs, renumbered; an added particle's row
   // is searched from the cells, and it is added to its neighbours' rows.
   void update(const Particles& p, std::span<const std::uint32_t> old_index, std::size_t rows);
-  // Restores a list saved by a checkpoint (built_positions(), offsets(), indices()).
-  void restore(const std::array<std::vector<double>, kDim>& positions,
+  // Restores a list saved by a checkpoint (built_positions(), offsets(), indices()) for the
+  // particles p (their levels).
+  void restore(const Particles& p, const std::array<std::vector<double>, kDim>& positions,
                std::vector<std::uint32_t> offsets, std::vector<std::uint32_t> indices,
                std::size_t builds, std::size_t updates);
   // True when the list no longer covers every pair within the support.
@@ -82,54 +90,74 @@ class NeighbourSearch {
   // ghost interpolation points.
   template <class F>
   void for_each_candidate(const Vec& x, F&& f) const {
-    for_each_candidate_in(x, point_rings_, f);
+    for_each_candidate(x, radius_, f);
   }
-  // The same for the particles within `reach` (<= radius()) of x: fewer cells for a point of a
-  // fine level, whose support is a fraction of the coarsest.
+  // The same for the particles within `reach` (<= radius()) of x.
   template <class F>
   void for_each_candidate(const Vec& x, double reach, F&& f) const {
-    const double inv_cell = std::max(inv_cell_[0], inv_cell_[1]);
-    const int rings = std::min(point_rings_, static_cast<int>(std::ceil(reach * inv_cell - 1e-12)));
-    for_each_candidate_in(x, std::max(rings, 1), f);
+    for (const Grid& g : grids_) scan_grid(g, x[0], x[1], point_rings(g, reach), f);
+  }
+  // The same for the particles of each level l within reach(l) (<= radius()) of x.
+  template <class Reach, class F>
+  void for_each_candidate_by_level(const Vec& x, Reach&& reach, F&& f) const {
+    for (const Grid& g : grids_) scan_grid(g, x[0], x[1], point_rings(g, reach(g.level)), f);
   }
 
  private:
+  // The cells of one level's particles (of all, with one level): row-major over the box, the
+  // particles of cell c being sorted[start[c] ...), and the range of cells they occupy.
+  struct Grid {
+    int level = 0;
+    std::array<int, kDim> cells{};
+    std::array<double, kDim> inv_cell{};
+    std::array<int, kDim> used_lo{}, used_hi{};  // empty when used_lo > used_hi
+    std::vector<std::uint32_t> start;
+    std::vector<std::uint32_t> sorted;
+  };
+
+  int cell_coordinate(const Grid& g, int d, double x) const;
+  std::size_t grid_of(std::size_t i) const { return finest_ == 0 ? 0 : level_[i]; }
+  int point_rings(const Grid& g, double reach) const {
+    const double inv_cell = std::max(g.inv_cell[0], g.inv_cell[1]);
+    return std::max(1, static_cast<int>(std::ceil(reach * inv_cell - 1e-12)));
+  }
+  void build_lists(const std::array<std::vector<double>, kDim>& r, std::size_t rows);
+  // The counting sort of the particles by level and cell of positions r (cell_, the grids).
+  void sort_into_cells(const std::array<std::vector<double>, kDim>& r);
+  // Calls visit(j) for every j != i within the pair's list radius of r_i, grid by grid in the
+  // cells' order.
+  template <class Visit>
+  void scan(const std::array<std::vector<double>, kDim>& r, std::size_t i, Visit&& visit) const;
+  // Calls f(j) for every particle of grid g in the cells `rings` around (x, y)'s.
   template <class F>
-  void for_each_candidate_in(const Vec& x, int rings, F&& f) const {
-    std::array<int, kDim> c{};
-    for (int d = 0; d < kDim; ++d) c[static_cast<std::size_t>(d)] = cell_coordinate(d, x[d]);
+  void scan_grid(const Grid& g, double x, double y, int rings, F&& f) const {
     static_assert(kDim == 2);
-    for (int oy = -rings; oy <= rings; ++oy) {
-      const int cy = neighbour_cell(1, c[1] + oy);
-      if (cy < 0) continue;
-      for (int ox = -rings; ox <= rings; ++ox) {
-        const int cx = neighbour_cell(0, c[0] + ox);
-        if (cx < 0) continue;
-        const std::size_t cell = static_cast<std::size_t>(cy) * cells_[0] + cx;
-        for (std::uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) f(sorted_[k]);
+    std::array<int, kDim> from{}, to{};
+    for (int d = 0; d < kDim; ++d) {
+      const auto k = static_cast<std::size_t>(d);
+      const int c = cell_coordinate(g, d, d == 0 ? x : y);
+      if (periodicity_.periodic(d)) {
+        const bool all = 2 * rings + 1 >= g.cells[k];  // each cell once
+        from[k] = all ? 0 : c - rings;
+        to[k] = all ? g.cells[k] - 1 : c + rings;
+      } else {
+        from[k] = std::max(c - rings, g.used_lo[k]);
+        to[k] = std::min(c + rings, g.used_hi[k]);
+        if (from[k] > to[k]) return;
+      }
+    }
+    for (int oy = from[1]; oy <= to[1]; ++oy) {
+      const int cy = wrap_cell(g, 1, oy);
+      for (int ox = from[0]; ox <= to[0]; ++ox) {
+        const std::size_t cell = static_cast<std::size_t>(cy) * g.cells[0] + wrap_cell(g, 0, ox);
+        for (std::uint32_t k = g.start[cell]; k < g.start[cell + 1]; ++k) f(g.sorted[k]);
       }
     }
   }
-
-  int cell_coordinate(int d, double x) const;
-  std::size_t cell_of(const std::array<std::vector<double>, kDim>& r, std::size_t i) const;
-  void build_lists(const std::array<std::vector<double>, kDim>& r, std::size_t rows);
-  // The counting sort of the particles by the cells of positions r (cell_, cell_start_, sorted_).
-  void sort_into_cells(const std::array<std::vector<double>, kDim>& r);
-  // Calls visit(j) for every j != i within the pair's list radius of r_i (radius() in one
-  // level), in the cells' order.
-  template <class Visit>
-  void scan(const std::array<std::vector<double>, kDim>& r, std::size_t i, Visit&& visit) const;
-  // The cells `rings` around i's, for the j with within(j, |r_ij|²).
-  template <class Within, class Visit>
-  void scan_cells(const std::array<std::vector<double>, kDim>& r, std::size_t i, int rings,
-                  Within&& within, Visit&& visit) const;
-  // A neighbouring cell coordinate, wrapped along periodic axes; -1 when outside the grid.
-  int neighbour_cell(int d, int c) const {
-    const int n = cells_[static_cast<std::size_t>(d)];
-    if (c >= 0 && c < n) return c;
-    if (!periodicity_.periodic(d)) return -1;
-    return c < 0 ? c + n : c - n;  // rings <= (n - 1)/2 (constructor): one wrap suffices
+  // A cell coordinate within one wrap of the grid, wrapped along a periodic axis.
+  static int wrap_cell(const Grid& g, int d, int c) {
+    const int n = g.cells[static_cast<std::size_t>(d)];
+    return c < 0 ? c + n : (c >= n ? c - n : c);
   }
 
   Vec lo_;
@@ -138,17 +166,13 @@ class NeighbourSearch {
   double skin_;
   double radius_;
   int finest_ = 0;
-  int point_rings_ = 1;  // the rings within radius_ of a point
   static constexpr int kLevels = 9;
   std::array<double, kLevels * kLevels> pair_radius2_{};  // by levels (k, l)
-  std::array<int, kLevels> rings_{};                      // of a level's row
+  std::array<int, kLevels * kLevels> rings_{};            // of level l's grid for a level-k row
   const std::uint8_t* level_ = nullptr;                   // the particles' levels at a build
-  std::array<int, kDim> cells_{};
-  std::array<double, kDim> inv_cell_{};
+  std::vector<Grid> grids_;                               // one per level (one with one level)
 
-  std::vector<std::uint32_t> cell_;        // cell of each particle's reference position
-  std::vector<std::uint32_t> cell_start_;  // particles of cell c: sorted_[cell_start_[c] ...)
-  std::vector<std::uint32_t> sorted_;
+  std::vector<std::uint32_t> cell_;  // each particle's cell (of its level's grid) at a build
   std::vector<std::uint32_t> offsets_;
   std::vector<std::uint32_t> indices_;
   std::vector<std::vector<std::uint32_t>> thread_buffers_;  // build scratch, one per thread

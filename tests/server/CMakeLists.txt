@@ -62,3 +62,9 @@ sph_add_test(admission_tests LABELS unit
   SOURCES admission_test.cpp
   LIBS sph_server
   TIMEOUT 120)
+
+# The shipped deploy/sphd.conf names every option sphd has, and sphd reads it.
+add_test(NAME sphd.ShippedConfigListsEveryOption
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/conf_lists_every_option.sh $<TARGET_FILE:sphd>
+          ${PROJECT_SOURCE_DIR}/deploy/sphd.conf)
+set_tests_properties(sphd.ShippedConfigListsEveryOption PROPERTIES LABELS unit TIMEOUT 60)

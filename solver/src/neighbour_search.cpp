@@ -320,4 +320,26 @@ bool NeighbourSearch::needs_rebuild(const Particles& p) const {
   return worst >= limit2;
 }
 
+bool NeighbourSearch::needs_rebuild(const Particles& p,
+                                    std::span<const std::uint32_t> old_index) const {
+  static_assert(kDim == 2);
+  if (builds_ == 0) return true;
+  const double limit2 = 0.25 * skin_ * skin_;
+  const double* x = p.r[0].data();
+  const double* y = p.r[1].data();
+  const double* x0 = built_at_[0].data();
+  const double* y0 = built_at_[1].data();
+  const std::size_t n = p.size();
+  double worst = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : worst)
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t o = old_index[i];
+    if (o == kAdded) continue;
+    const double dx = periodicity_.delta(0, x[i] - x0[o]);
+    const double dy = periodicity_.delta(1, y[i] - y0[o]);
+    worst = std::max(worst, dx * dx + dy * dy);
+  }
+  return worst >= limit2;
+}
+
 }  // namespace sph

@@ -125,6 +125,22 @@ void Refinement::leave_family(const Particles& p, std::size_t i) {
   parent_of_.erase(up);
 }
 
+void Refinement::dissolve(std::int64_t id) {
+  const Family& f = families_.at(id);
+  for (const std::int64_t c : f.children) {
+    if (c >= 0) parent_of_.erase(c);
+  }
+  const auto up = parent_of_.find(id);
+  if (up != parent_of_.end()) {  // itself a child: its place in its parent's family is emptied
+    for (auto& c : families_.at(up->second).children) {
+      if (c == id) c = -1;
+    }
+    parent_of_.erase(up);
+  }
+  families_.erase(id);
+  ++dissolved_;
+}
+
 std::vector<Refinement::Coalescence> Refinement::gather_strays(
     const Particles& p, const NeighbourSearch& nb, std::size_t rows,
     const std::unordered_set<std::int64_t>& merging) const {
@@ -317,6 +333,7 @@ void Refinement::follow_children(const Particles& p) {
     double m = 0.0;
     Vec moment = Vec::Zero();
     Vec momentum = Vec::Zero();
+    int present = 0;  // children still in the fluid
   };
   std::unordered_map<std::int64_t, Sums> sums;
   sums.reserve(families_.size());
@@ -326,6 +343,7 @@ void Refinement::follow_children(const Particles& p) {
     s.m += m;
     for (int d = 0; d < kDim; ++d) s.moment[d] += m * periodicity_.delta(d, r[d] - at[d]);
     s.momentum += m * u;
+    ++s.present;
   };
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.kind[i] != Kind::kFluid) continue;
@@ -351,6 +369,7 @@ void Refinement::follow_children(const Particles& p) {
     for (int d = 0; d < kDim; ++d) f.r[d] = periodicity_.wrap(d, f.r[d]);
     f.u = s.momentum / s.m;
     f.m = s.m;  // less than at the split where some children left the domain
+    f.present = s.present;
     const auto up = parent_of_.find(id);
     if (up != parent_of_.end()) add(up->second, s.m, f.r, f.u);
   }
@@ -373,8 +392,10 @@ void Refinement::after_step(StageContext& ctx) {
   // 1. The passive parents sit at their children's centre of mass.
   follow_children(p);
 
-  // 2. Parents out of their region and its buffer merge, once none of their children is split.
+  // 2. Parents out of their region and its buffer merge, once none of their children is split;
+  // a family that has lost a child (a stray, or one out of the domain) dissolves instead.
   std::unordered_set<std::int64_t> merging;
+  std::vector<std::int64_t> dissolving;
   for (const auto& [id, f] : families_) {
     const int k = f.level + 1;
     const double buffer = support0_ / static_cast<double>(1 << k);
@@ -382,8 +403,14 @@ void Refinement::after_step(StageContext& ctx) {
     const bool children_active = std::none_of(f.children.begin(), f.children.end(), [&](auto c) {
       return c >= 0 && families_.count(c) > 0;
     });
-    if (children_active) merging.insert(id);
+    if (!children_active) continue;
+    if (f.present == 4) {
+      merging.insert(id);
+    } else {
+      dissolving.push_back(id);
+    }
   }
+  for (const std::int64_t id : dissolving) dissolve(id);
   // 2b. Strays that their families cannot merge coalesce outside their level.
   const std::vector<Coalescence> strays = gather_strays(p, nb, ctx.rows, merging);
   std::unordered_set<std::uint32_t> straying;
@@ -452,6 +479,7 @@ void Refinement::add_diagnostics(const StageContext& ctx,
   values.emplace_back("merges", static_cast<double>(merges_));
   values.emplace_back("strays_coalesced", static_cast<double>(coalesced_));
   values.emplace_back("strays_absorbed", static_cast<double>(absorbed_));
+  values.emplace_back("families_dissolved", static_cast<double>(dissolved_));
 }
 
 void Refinement::add_to_summary(nlohmann::json& summary) const {
@@ -467,6 +495,7 @@ void Refinement::add_to_summary(nlohmann::json& summary) const {
       {"merges", merges_},
       {"strays_coalesced", coalesced_},
       {"strays_absorbed", absorbed_},
+      {"families_dissolved", dissolved_},
       {"saving", active > 0 ? static_cast<double>(equivalent) / static_cast<double>(active) : 0.0},
   };
 }
@@ -509,6 +538,7 @@ void Refinement::save(Archive& a) const {
   a.put("merges", merges_);
   a.put("strays_coalesced", coalesced_);
   a.put("strays_absorbed", absorbed_);
+  a.put("families_dissolved", dissolved_);
 }
 
 void Refinement::load(const Archive& a) {
@@ -540,6 +570,7 @@ void Refinement::load(const Archive& a) {
   merges_ = a.integer("merges");
   coalesced_ = a.has("strays_coalesced") ? a.integer("strays_coalesced") : 0;
   absorbed_ = a.has("strays_absorbed") ? a.integer("strays_absorbed") : 0;
+  dissolved_ = a.has("families_dissolved") ? a.integer("families_dissolved") : 0;
 }
 
 }  // namespace sph

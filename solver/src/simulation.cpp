@@ -128,6 +128,12 @@ void Simulation::follow_particle_set(const std::vector<std::int64_t>& ids_before
     }
     old_index[i] = static_cast<std::uint32_t>(k++);
   }
+  // Where the next step would rebuild anyway, the update is skipped (in the APR cylinder both
+  // came at almost every step, the update costing as much as the build).
+  if (neighbours_.needs_rebuild(particles_, old_index)) {
+    force_rebuild_ = true;
+    return;
+  }
   neighbours_.update(particles_, old_index, rows());
 }
 

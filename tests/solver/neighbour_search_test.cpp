@@ -172,6 +172,28 @@ TEST_P(NeighbourSearchTest, UpdatesHoldTheSamePairsAsARebuild) {
   EXPECT_EQ(ns.updates(), 40u);
 }
 
+TEST(NeighbourSearch, AChangedSetNeedsARebuildOnlyWhereAKeptParticleMovedHalfTheSkin) {
+  const Vec lo(0.0, 0.0), hi(1.0, 1.0);
+  const double skin = 0.04;
+  Particles p = random_points(300, lo, hi, 3);
+  NeighbourSearch ns(lo, hi, Periodicity(lo, hi, {false, false}), 0.1, skin);
+  ns.build(p, p.size());
+  // Particle 0 removed, one added far from where any was: the kept ones are particles 1...
+  Particles q = p;
+  std::vector<std::uint8_t> keep(q.size(), 1);
+  keep[0] = 0;
+  q.compact(keep);
+  q.add(Vec(0.5, 0.5), Vec::Zero(), 1.0, 1.0, Kind::kFluid);
+  std::vector<std::uint32_t> old_index;
+  for (std::uint32_t i = 1; i < p.size(); ++i) old_index.push_back(i);
+  old_index.push_back(NeighbourSearch::kAdded);
+  EXPECT_FALSE(ns.needs_rebuild(q, old_index));
+  q.r[0][7] += 0.4 * skin;
+  EXPECT_FALSE(ns.needs_rebuild(q, old_index));
+  q.r[0][7] += 0.2 * skin;  // 0.6 of the skin from where it was built
+  EXPECT_TRUE(ns.needs_rebuild(q, old_index));
+}
+
 INSTANTIATE_TEST_SUITE_P(Periodicity, NeighbourSearchTest,
                          ::testing::Values(Layout{{false, false}, "none"},
                                            Layout{{true, false}, "x"},

@@ -276,6 +276,61 @@ TEST(Refinement, AFamilyThatPartsStillLeavesTheFineLevel) {
   EXPECT_LT((momentum(p) - p0).norm(), 1e-14 * scale);
 }
 
+TEST(Refinement, AFamilyThatLostAChildDissolvesRatherThanMergeLight) {
+  // Fluid at rest with one level-1 circle. One child of every family is taken out of the fluid
+  // (as the outlet takes the children that reach it). Then the other three are carried 1.2
+  // downstream, out of the circle: merged, each family would come back with three quarters of a
+  // level-0 particle's mass; it dissolves instead, and its children, once strays, leave level 1
+  // in fours (or join a level-0 neighbour), never lighter than a level-0 particle.
+  nlohmann::json c = free_stream_case(0.1, 1.0);
+  c["initial"]["velocity"] = {0.0, 0.0};
+  c["refinement"] = {{{"level", 1}, {"circle", {{"centre", {2.0, 1.0}}, {"radius", 0.4}}}}};
+  c["scheme"]["shifting"] = false;
+  c["scheme"]["tic"] = false;
+  Simulation sim = make(c);
+  const std::size_t families = refinement_of(sim).passive_count();
+  ASSERT_GT(families, 30u);
+  Particles& p = sim.particles();
+  const double m_level0 = 0.1 * 0.1;  // ρ0 Δx²
+  std::vector<std::uint8_t> keep(p.size(), 1);
+  std::size_t removed = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != Kind::kFluid || p.level[i] != 1) continue;
+    const bool lower_left = std::abs(std::fmod(p.r[0][i], 0.1) - 0.025) < 1e-9 &&
+                            std::abs(std::fmod(p.r[1][i], 0.1) - 0.025) < 1e-9;
+    if (lower_left) keep[i] = 0, ++removed;
+  }
+  ASSERT_EQ(removed, families);
+  p.compact(keep);
+  const double m0 = mass(p);
+  sim.step();
+  const Refinement& r = refinement_of(sim);
+  ASSERT_EQ(r.passive_count(), families) << "the families stay in the circle";
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] == Kind::kFluid && p.level[i] == 1) p.r[0][i] += 1.2;
+  }
+  sim.step();
+  EXPECT_EQ(r.merges(), 0);
+  EXPECT_EQ(r.dissolved(), static_cast<std::int64_t>(families));
+  EXPECT_EQ(r.passive_count(), 0u);
+  // The orphans, carried on to strays, leave level 1.
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] == Kind::kFluid && p.level[i] == 1) p.r[0][i] += 0.6;
+  }
+  sim.step();
+  double lightest = 1e300;
+  std::size_t level1 = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != Kind::kFluid) continue;
+    level1 += p.level[i] == 1;
+    if (p.level[i] == 0) lightest = std::min(lightest, p.m[i] / m_level0);
+  }
+  EXPECT_EQ(level1, 0u);
+  EXPECT_GT(r.coalesced(), static_cast<std::int64_t>(families) / 2);
+  EXPECT_GT(lightest, 1.0 - 1e-12) << "a level-0 particle lighter than ρ0 Δx²";
+  EXPECT_NEAR(mass(p) / m0 - 1.0, 0.0, 1e-13);
+}
+
 TEST(Refinement, AUniformFlowComesBackToItsLatticeAfterAPeriod) {
   // Every particle crosses both levels once (split twice, merged twice) in one period, t = 4.
   // Without shifting: at a level interface the kernel sum Σ V_j ∇W_ij is not zero (h changes),
@@ -472,8 +527,12 @@ TEST(Refinement, PointQueriesByLevelVisitEveryParticleWithinItsLevelsReach) {
       ASSERT_LE(all[j], 1) << "particle " << j << " visited twice";
       const double dx = per.delta(0, p.r[0][j] - at[0]), dy = p.r[1][j] - at[1];
       const double d = std::sqrt(dx * dx + dy * dy);
-      if (d < reach(p.level[j])) ASSERT_EQ(seen[j], 1) << "query " << q << " missed " << j;
-      if (d < search.radius()) ASSERT_EQ(all[j], 1) << "query " << q << " missed " << j;
+      if (d < reach(p.level[j])) {
+        ASSERT_EQ(seen[j], 1) << "query " << q << " missed " << j;
+      }
+      if (d < search.radius()) {
+        ASSERT_EQ(all[j], 1) << "query " << q << " missed " << j;
+      }
     }
   }
   // The cell order of a refined run is a permutation of the range it sorts.

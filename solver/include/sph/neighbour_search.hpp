@@ -65,6 +65,9 @@ class NeighbourSearch {
                std::size_t builds, std::size_t updates);
   // True when the list no longer covers every pair within the support.
   bool needs_rebuild(const Particles& p) const;
+  // The same for the kept particles of a changed set (old_index as update() takes it): then the
+  // update would be followed by a rebuild at once, and the rebuild alone does.
+  bool needs_rebuild(const Particles& p, std::span<const std::uint32_t> old_index) const;
 
   std::span<const std::uint32_t> neighbours(std::size_t i) const {
     return {indices_.data() + offsets_[i], indices_.data() + offsets_[i + 1]};

@@ -31,8 +31,16 @@
 // within 1.5 Δx_{k-1} into one level k - 1 particle (Σ m, Σ m u / Σ m, ρ = Σ m / Σ m/ρ, at their
 // centre of mass), as Vacondio et al. (2013) merge particles whatever their origin; beyond three
 // buffers, one that finds no such partners joins its nearest active level k - 1 neighbour. It
-// leaves its family, which then merges with the children it has left (or is dropped). Mass,
-// momentum and centre of mass stay conserved to round-off.
+// leaves its family. Mass, momentum and centre of mass stay conserved to round-off.
+//
+// A family that has lost a child (a stray, one that left the domain, or one that a body took at
+// the start) does not merge: its parent would come back lighter than its level's particles (a
+// quarter, a half or three quarters of the mass, its volume as small), and in the APR
+// cylinder's wake such light particles were in 319 of the 324 pairs closer than Δx/2 at t = 40
+// (1 937 of them, 3.6 % of the fluid; split again, they made children of a sixteenth). It
+// dissolves instead: the parent is dropped and its children go on as particles of their level
+// with no family, strays once two buffers out, so that they leave the level in fours, at full
+// mass.
 //
 // The passive parents live in this module, outside the particles the passes compute; snapshots
 // hold them with active = 0 (inactive_particles()).
@@ -87,6 +95,8 @@ class Refinement final : public Module {
   // Strays coalesced in fours, and strays that joined a coarser neighbour.
   std::int64_t coalesced() const { return coalesced_; }
   std::int64_t absorbed() const { return absorbed_; }
+  // Families that had lost a child when they left their region: dropped, not merged.
+  std::int64_t dissolved() const { return dissolved_; }
   // Active fluid particles per level, coarsest first (as of t = 0 or the last sample; the run's
   // last step is always sampled).
   const std::vector<std::int64_t>& particles_by_level() const { return by_level_; }
@@ -101,6 +111,7 @@ class Refinement final : public Module {
     double m = 0.0;
     std::uint8_t level = 0;  // the parent's; its children are level + 1
     std::array<std::int64_t, 4> children{-1, -1, -1, -1};
+    int present = 0;  // its children in the fluid, as follow_children() last counted them
   };
 
   // Strays that leave the fine level (indices into the particles): `members` become one particle
@@ -127,6 +138,9 @@ class Refinement final : public Module {
               const std::vector<Coalescence>& strays = {});
   // Takes particle i out of its family (if any): its place there is emptied.
   void leave_family(const Particles& p, std::size_t i);
+  // Drops family `id`: its children have no family any more, and its place in its own parent's
+  // family (if any) is emptied.
+  void dissolve(std::int64_t id);
   void count_levels(const Particles& p);
   // Moves each passive parent to its fluid's centre of mass with its mean velocity, and drops
   // the families whose children have all left the domain.
@@ -143,6 +157,7 @@ class Refinement final : public Module {
   std::int64_t merges_ = 0;
   std::int64_t coalesced_ = 0;
   std::int64_t absorbed_ = 0;
+  std::int64_t dissolved_ = 0;
   double uniform_equivalent_ = 0.0;  // the fluid's volume / Δx_finest²
   std::vector<std::int64_t> by_level_;
   mutable Particles inactive_;  // the passive parents, for snapshots

@@ -301,9 +301,9 @@ void NeighbourSearch::restore(const Particles& p,
   updates_ = updates;
 }
 
-bool NeighbourSearch::needs_rebuild(const Particles& p) const {
+template <class OldIndex>
+bool NeighbourSearch::moved_half_the_skin(const Particles& p, OldIndex&& old_index) const {
   static_assert(kDim == 2);
-  if (builds_ == 0 || p.size() != built_size_) return true;
   const double limit2 = 0.25 * skin_ * skin_;
   const double* x = p.r[0].data();
   const double* y = p.r[1].data();
@@ -313,33 +313,24 @@ bool NeighbourSearch::needs_rebuild(const Particles& p) const {
   double worst = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : worst)
   for (std::size_t i = 0; i < n; ++i) {
-    const double dx = periodicity_.delta(0, x[i] - x0[i]);
-    const double dy = periodicity_.delta(1, y[i] - y0[i]);
-    worst = std::max(worst, dx * dx + dy * dy);
-  }
-  return worst >= limit2;
-}
-
-bool NeighbourSearch::needs_rebuild(const Particles& p,
-                                    std::span<const std::uint32_t> old_index) const {
-  static_assert(kDim == 2);
-  if (builds_ == 0) return true;
-  const double limit2 = 0.25 * skin_ * skin_;
-  const double* x = p.r[0].data();
-  const double* y = p.r[1].data();
-  const double* x0 = built_at_[0].data();
-  const double* y0 = built_at_[1].data();
-  const std::size_t n = p.size();
-  double worst = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : worst)
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t o = old_index[i];
+    const std::uint32_t o = old_index(i);
     if (o == kAdded) continue;
     const double dx = periodicity_.delta(0, x[i] - x0[o]);
     const double dy = periodicity_.delta(1, y[i] - y0[o]);
     worst = std::max(worst, dx * dx + dy * dy);
   }
   return worst >= limit2;
+}
+
+bool NeighbourSearch::needs_rebuild(const Particles& p) const {
+  if (builds_ == 0 || p.size() != built_size_) return true;
+  return moved_half_the_skin(p, [](std::size_t i) { return static_cast<std::uint32_t>(i); });
+}
+
+bool NeighbourSearch::needs_rebuild(const Particles& p,
+                                    std::span<const std::uint32_t> old_index) const {
+  if (builds_ == 0) return true;
+  return moved_half_the_skin(p, [&](std::size_t i) { return old_index[i]; });
 }
 
 }  // namespace sph

@@ -124,6 +124,10 @@ class NeighbourSearch {
     const double inv_cell = std::max(g.inv_cell[0], g.inv_cell[1]);
     return std::max(1, static_cast<int>(std::ceil(reach * inv_cell - 1e-12)));
   }
+  // Whether a particle i moved half the skin from its reference position old_index(i) (kAdded:
+  // none, a particle added since).
+  template <class OldIndex>
+  bool moved_half_the_skin(const Particles& p, OldIndex&& old_index) const;
   void build_lists(const std::array<std::vector<double>, kDim>& r, std::size_t rows);
   // The counting sort of the particles by level and cell of positions r (cell_, the grids).
   void sort_into_cells(const std::array<std::vector<double>, kDim>& r);

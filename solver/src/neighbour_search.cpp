@@ -127,11 +127,12 @@ void NeighbourSearch::build(const Particles& p, std::size_t rows) {
 
 void NeighbourSearch::sort_into_cells(const std::array<std::vector<double>, kDim>& r) {
   static_assert(kDim == 2);
-  // Counting sort of all particles by level and cell (stable: increasing index within a cell).
+  // Counting sort of all particles by level and cell (stable: increasing index within a cell),
+  // over the box of cells each grid's particles occupy (the whole grid along a periodic axis):
+  // the finest grid spans the domain, its particles a few cells around a body.
   const std::size_t n = r[0].size();
   cell_.resize(n);
   for (Grid& g : grids_) {
-    g.start.assign(static_cast<std::size_t>(g.cells[0]) * g.cells[1] + 1, 0);
     g.used_lo = g.cells;
     g.used_hi = {-1, -1};
   }
@@ -142,18 +143,41 @@ void NeighbourSearch::sort_into_cells(const std::array<std::vector<double>, kDim
     g.used_lo = {std::min(g.used_lo[0], cx), std::min(g.used_lo[1], cy)};
     g.used_hi = {std::max(g.used_hi[0], cx), std::max(g.used_hi[1], cy)};
     cell_[i] = static_cast<std::uint32_t>(static_cast<std::size_t>(cy) * g.cells[0] + cx);
-    ++g.start[cell_[i] + 1];
   }
+  for (Grid& g : grids_) {
+    for (int d = 0; d < kDim; ++d) {
+      const auto k = static_cast<std::size_t>(d);
+      if (periodicity_.periodic(d) && g.used_lo[k] <= g.used_hi[k]) {
+        g.used_lo[k] = 0;
+        g.used_hi[k] = g.cells[k] - 1;
+      }
+    }
+    const bool empty = g.used_lo[0] > g.used_hi[0];
+    g.used_nx = empty ? 0 : g.used_hi[0] - g.used_lo[0] + 1;
+    const int ny = empty ? 0 : g.used_hi[1] - g.used_lo[1] + 1;
+    g.start.assign(static_cast<std::size_t>(g.used_nx) * static_cast<std::size_t>(ny) + 1, 0);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const Grid& g = grids_[grid_of(i)];
+    const auto cy = static_cast<int>(cell_[i] / static_cast<std::uint32_t>(g.cells[0]));
+    const auto cx = static_cast<int>(cell_[i] % static_cast<std::uint32_t>(g.cells[0]));
+    cell_[i] = static_cast<std::uint32_t>(local_cell(g, cx, cy));
+  }
+  for (std::size_t i = 0; i < n; ++i) ++grids_[grid_of(i)].start[cell_[i] + 1];
   std::vector<std::vector<std::uint32_t>> fill(grids_.size());
   for (std::size_t k = 0; k < grids_.size(); ++k) {
     Grid& g = grids_[k];
     for (std::size_t c = 0; c + 1 < g.start.size(); ++c) g.start[c + 1] += g.start[c];
     g.sorted.resize(g.start.back());
+    for (auto& v : g.sorted_r) v.resize(g.sorted.size());
     fill[k].assign(g.start.begin(), g.start.end() - 1);
   }
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t k = grid_of(i);
-    grids_[k].sorted[fill[k][cell_[i]]++] = static_cast<std::uint32_t>(i);
+    Grid& g = grids_[k];
+    const std::uint32_t at = fill[k][cell_[i]]++;
+    g.sorted[at] = static_cast<std::uint32_t>(i);
+    for (std::size_t d = 0; d < kDim; ++d) g.sorted_r[d][at] = r[d][i];
   }
 }
 
@@ -176,37 +200,92 @@ void NeighbourSearch::scan(const std::array<std::vector<double>, kDim>& r, std::
   }
 }
 
+void NeighbourSearch::append_row(const std::array<std::vector<double>, kDim>& r, std::size_t i,
+                                 RowBuffer& out) const {
+  static_assert(kDim == 2);
+  const double xi = r[0][i], yi = r[1][i];
+  const auto self = static_cast<std::uint32_t>(i);
+  const std::size_t k = grid_of(i);
+  const Periodicity& per = periodicity_;
+  for (const Grid& g : grids_) {
+    const std::size_t kl = k * kLevels + static_cast<std::size_t>(g.level);
+    const double r2max = pair_radius2_[kl];
+    // The cells' rows and, along x, at most two runs of cells (one wrap).
+    std::array<int, kDim> from{}, to{};
+    if (!cell_window(g, xi, yi, rings_[kl], from, to)) continue;
+    const int nx = g.cells[0];
+    std::array<std::array<int, 2>, 2> runs{};  // of cells along x
+    int n_runs = 0;
+    if (from[0] < 0) {
+      runs[n_runs++] = {from[0] + nx, nx - 1};
+      runs[n_runs++] = {0, to[0]};
+    } else if (to[0] >= nx) {
+      runs[n_runs++] = {from[0], nx - 1};
+      runs[n_runs++] = {0, to[0] - nx};
+    } else {
+      runs[n_runs++] = {from[0], to[0]};
+    }
+    const double* sx = g.sorted_r[0].data();
+    const double* sy = g.sorted_r[1].data();
+    const std::uint32_t* sj = g.sorted.data();
+    for (int oy = from[1]; oy <= to[1]; ++oy) {
+      const int cy = wrap_cell(g, 1, oy);
+      for (int q = 0; q < n_runs; ++q) {
+        const std::uint32_t lo = g.start[local_cell(g, runs[q][0], cy)];
+        const std::uint32_t hi = g.start[local_cell(g, runs[q][1], cy) + 1];
+        std::uint32_t* dst = out.room(hi - lo);
+        std::size_t kept = 0;
+        for (std::uint32_t c = lo; c < hi; ++c) {
+          const double dx = per.delta(0, sx[c] - xi);
+          const double dy = per.delta(1, sy[c] - yi);
+          const std::uint32_t j = sj[c];
+          dst[kept] = j;
+          kept += static_cast<std::size_t>((dx * dx + dy * dy < r2max) & (j != self));
+        }
+        out.used += kept;
+      }
+    }
+  }
+}
+
 namespace {
 
-// The list in compressed-row form from row(i, push), which pushes row i's neighbours: each thread
-// fills its own buffer for a contiguous range of rows (per-row counts go to offsets), then the
-// buffers are copied into place. The list is the same whatever the number of threads.
-template <class Row>
-void fill_rows(std::size_t rows, std::vector<std::vector<std::uint32_t>>& buffers,
-               std::vector<std::uint32_t>& offsets, std::vector<std::uint32_t>& indices,
-               Row&& row) {
+// The list in compressed-row form from row(i, out), which appends row i's neighbours to out.
+// The rows are cut into contiguous chunks, several per thread and taken as threads come free
+// (rows cost unevenly: a level interface lists more), each filling its own buffer (per-row
+// counts go to offsets); then the buffers are copied into place. The list is the same whatever
+// the number of threads.
+template <class Buffer, class Row>
+void fill_rows(std::size_t rows, std::vector<Buffer>& buffers, std::vector<std::uint32_t>& offsets,
+               std::vector<std::uint32_t>& indices, Row&& row) {
+  constexpr std::size_t kChunksPerThread = 8;
   offsets.assign(rows + 1, 0);
-  buffers.resize(static_cast<std::size_t>(omp_get_max_threads()));
+  const std::size_t chunks = std::max<std::size_t>(
+      1, std::min(rows, kChunksPerThread * static_cast<std::size_t>(omp_get_max_threads())));
+  buffers.resize(chunks);
+  const auto first_row = [&](std::size_t c) { return rows * c / chunks; };
 #pragma omp parallel
   {
-    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const std::size_t lo = rows * t / nt, hi = rows * (t + 1) / nt;
-    auto& buf = buffers[t];
-    buf.clear();
-    const auto push = [&buf](std::uint32_t j) { buf.push_back(j); };
-    for (std::size_t i = lo; i < hi; ++i) {
-      const std::size_t before = buf.size();
-      row(i, push);
-      offsets[i + 1] = static_cast<std::uint32_t>(buf.size() - before);
+#pragma omp for schedule(dynamic, 1)
+    for (std::size_t c = 0; c < chunks; ++c) {
+      Buffer& buf = buffers[c];
+      buf.used = 0;
+      for (std::size_t i = first_row(c); i < first_row(c + 1); ++i) {
+        const std::size_t before = buf.used;
+        row(i, buf);
+        offsets[i + 1] = static_cast<std::uint32_t>(buf.used - before);
+      }
     }
-#pragma omp barrier
 #pragma omp single
     {
       for (std::size_t i = 0; i < rows; ++i) offsets[i + 1] += offsets[i];
       indices.resize(offsets[rows]);
     }
-    if (lo < hi) std::copy(buf.begin(), buf.end(), indices.begin() + offsets[lo]);
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < chunks; ++c) {
+      std::copy_n(buffers[c].data.begin(), buffers[c].used,
+                  indices.begin() + offsets[first_row(c)]);
+    }
   }
 }
 
@@ -217,7 +296,7 @@ void NeighbourSearch::build_lists(const std::array<std::vector<double>, kDim>& r
   sort_into_cells(r);
 
   fill_rows(rows, thread_buffers_, offsets_, indices_,
-            [&](std::size_t i, const auto& push) { scan(r, i, push); });
+            [&](std::size_t i, RowBuffer& out) { append_row(r, i, out); });
 
   if (&r != &built_at_) built_at_ = r;
   rows_ = rows;
@@ -262,17 +341,17 @@ void NeighbourSearch::update(const Particles& p, std::span<const std::uint32_t> 
   // Each row: the old row renumbered (removed particles dropped) and its added pairs; a row with
   // no old row is searched. Built as build_lists() does, thread by thread.
   std::vector<std::uint32_t> offsets, indices;
-  fill_rows(rows, thread_buffers_, offsets, indices, [&](std::size_t i, const auto& push) {
+  fill_rows(rows, thread_buffers_, offsets, indices, [&](std::size_t i, RowBuffer& out) {
     const std::uint32_t o = old_index[i];
     if (o == kAdded || o >= old_rows) {
-      scan(ref, i, push);
+      append_row(ref, i, out);
       return;
     }
     for (std::uint32_t k = offsets_[o]; k < offsets_[o + 1]; ++k) {
       const std::uint32_t j = new_of_old[indices_[k]];
-      if (j != kAdded) push(j);
+      if (j != kAdded) out.push(j);
     }
-    for (std::uint32_t k = extra_count[i]; k < extra_count[i + 1]; ++k) push(extra[k].second);
+    for (std::uint32_t k = extra_count[i]; k < extra_count[i + 1]; ++k) out.push(extra[k].second);
   });
   offsets_ = std::move(offsets);
   indices_ = std::move(indices);

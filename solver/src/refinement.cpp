@@ -85,6 +85,22 @@ Refinement::Refinement(const Scene& scene, const Bodies* bodies)
   by_level_.assign(static_cast<std::size_t>(finest_) + 1, 0);
 }
 
+Refinement::RegionDistances Refinement::region_distances(const Particles& p,
+                                                         std::size_t rows) const {
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  RegionDistances d{std::vector<double>(rows, kNone), std::vector<double>(rows, kNone)};
+  const auto n = static_cast<std::ptrdiff_t>(rows);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t s = 0; s < n; ++s) {
+    const auto i = static_cast<std::size_t>(s);
+    if (p.kind[i] != Kind::kFluid) continue;
+    const int k = p.level[i];
+    if (k > 0) d.own[i] = regions_.distance(k, p.position(i));
+    if (k < finest_) d.finer[i] = regions_.distance(k + 1, p.position(i));
+  }
+  return d;
+}
+
 bool Refinement::wants_split(const Particles& p, std::size_t i) const {
   const int level = p.level[i];
   return p.kind[i] == Kind::kFluid && level < finest_ &&
@@ -143,7 +159,7 @@ void Refinement::dissolve(std::int64_t id) {
 
 std::vector<Refinement::Coalescence> Refinement::gather_strays(
     const Particles& p, const NeighbourSearch& nb, std::size_t rows,
-    const std::unordered_set<std::int64_t>& merging) const {
+    const RegionDistances& distances, const std::unordered_set<std::int64_t>& merging) const {
   const auto buffer = [&](int k) { return support0_ / static_cast<double>(1 << k); };
   const auto merging_child = [&](std::size_t i) {
     const auto up = parent_of_.find(p.id[i]);
@@ -164,7 +180,7 @@ std::vector<Refinement::Coalescence> Refinement::gather_strays(
   for (std::size_t i = 0; i < rows; ++i) {
     const int k = p.level[i];
     if (k == 0 || p.kind[i] != Kind::kFluid || merging_child(i)) continue;
-    if (regions_.distance(k, p.position(i)) <= 2.0 * buffer(k)) continue;
+    if (distances.own[i] <= 2.0 * buffer(k)) continue;
     state[i] = kStray;
     strays.push_back(static_cast<std::uint32_t>(i));
   }
@@ -187,7 +203,7 @@ std::vector<Refinement::Coalescence> Refinement::gather_strays(
       groups.push_back(std::move(g));
       continue;
     }
-    if (regions_.distance(k, p.position(i)) <= 3.0 * buffer(k)) continue;
+    if (distances.own[i] <= 3.0 * buffer(k)) continue;
     // Alone beyond three buffers: it joins its nearest free level k - 1 neighbour.
     std::int64_t into = -1;
     double best = std::numeric_limits<double>::max();
@@ -412,7 +428,8 @@ void Refinement::after_step(StageContext& ctx) {
   }
   for (const std::int64_t id : dissolving) dissolve(id);
   // 2b. Strays that their families cannot merge coalesce outside their level.
-  const std::vector<Coalescence> strays = gather_strays(p, nb, ctx.rows, merging);
+  const RegionDistances distances = region_distances(p, ctx.rows);
+  const std::vector<Coalescence> strays = gather_strays(p, nb, ctx.rows, distances, merging);
   std::unordered_set<std::uint32_t> straying;
   for (const Coalescence& g : strays) {
     straying.insert(g.members.begin(), g.members.end());
@@ -422,7 +439,7 @@ void Refinement::after_step(StageContext& ctx) {
   // 3. Active particles entering a finer region split; values fitted before the set changes.
   std::vector<std::uint32_t> parents;
   for (std::size_t i = 0; i < ctx.rows; ++i) {
-    if (!wants_split(p, i)) continue;
+    if (!(distances.finer[i] < 0)) continue;  // wants_split(p, i)
     const auto up = parent_of_.find(p.id[i]);
     if (up != parent_of_.end() && merging.count(up->second)) continue;  // it is being merged
     if (straying.count(static_cast<std::uint32_t>(i))) continue;

@@ -444,9 +444,33 @@ TEST(Refinement, TheDivergenceAtALevelInterfaceIsExactForALinearField) {
   EXPECT_GT(plain_worst, 0.1);  // the defect the renormalisation removes
 }
 
+// The list by level against brute force: each pair within (s_k + s_l)/2 + skin of the positions
+// it was built from, no other, no row with a duplicate.
+void expect_pairs_by_level(const NeighbourSearch& search, const Particles& p,
+                           const Periodicity& per, double support, double skin) {
+  const std::size_t n = p.size();
+  const auto& at = search.built_positions();
+  std::size_t expected = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::set<std::uint32_t> row(search.neighbours(i).begin(), search.neighbours(i).end());
+    EXPECT_EQ(row.size(), search.neighbours(i).size()) << "duplicates in row " << i;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i) continue;
+      const double dx = per.delta(0, at[0][j] - at[0][i]);
+      const double dy = per.delta(1, at[1][j] - at[1][i]);
+      const double radius =
+          0.5 * (support / (1 << p.level[i]) + support / (1 << p.level[j])) + skin;
+      const bool within = dx * dx + dy * dy < radius * radius;
+      expected += within;
+      EXPECT_EQ(row.count(static_cast<std::uint32_t>(j)) == 1, within) << i << " " << j;
+    }
+  }
+  EXPECT_EQ(search.indices().size(), expected);
+}
+
 TEST(Refinement, TheNeighbourListByLevelHoldsEveryPairWithinItsSupport) {
   // Random particles of three levels; the list (build, then updates after insertions and
-  // removals) against brute force: each pair within (s_k + s_l)/2 + skin, no other.
+  // removals) against brute force.
   const double support = 0.2, skin = 0.02;
   const Vec lo(0, 0), hi(2, 2);
   const Periodicity per(lo, hi, {true, false});
@@ -458,28 +482,8 @@ TEST(Refinement, TheNeighbourListByLevelHoldsEveryPairWithinItsSupport) {
     const std::size_t i = p.add(Vec(u(rng), u(rng)), Vec::Zero(), 1.0, 1.0, Kind::kFluid);
     p.level[i] = static_cast<std::uint8_t>(k % 3);
   }
-  const auto check = [&]() {
-    const std::size_t n = p.size();
-    std::size_t expected = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      std::set<std::uint32_t> row(search.neighbours(i).begin(), search.neighbours(i).end());
-      EXPECT_EQ(row.size(), search.neighbours(i).size()) << "duplicates in row " << i;
-      for (std::size_t j = 0; j < n; ++j) {
-        if (j == i) continue;
-        const double dx =
-            per.delta(0, search.built_positions()[0][j] - search.built_positions()[0][i]);
-        const double dy = search.built_positions()[1][j] - search.built_positions()[1][i];
-        const double radius =
-            0.5 * (support / (1 << p.level[i]) + support / (1 << p.level[j])) + skin;
-        const bool within = dx * dx + dy * dy < radius * radius;
-        expected += within;
-        EXPECT_EQ(row.count(static_cast<std::uint32_t>(j)) == 1, within) << i << " " << j;
-      }
-    }
-    EXPECT_EQ(search.indices().size(), expected);
-  };
   search.build(p, p.size());
-  check();
+  expect_pairs_by_level(search, p, per, support, skin);
   // Remove every fifth particle, add 100 of random levels.
   std::vector<std::uint8_t> keep(p.size(), 1);
   for (std::size_t i = 0; i < keep.size(); i += 5) keep[i] = 0;
@@ -494,7 +498,45 @@ TEST(Refinement, TheNeighbourListByLevelHoldsEveryPairWithinItsSupport) {
     old_index.push_back(NeighbourSearch::kAdded);
   }
   search.update(p, old_index, p.size());
-  check();
+  expect_pairs_by_level(search, p, per, support, skin);
+}
+
+TEST(Refinement, TheNeighbourListByLevelHoldsForLevelsInPatches) {
+  // As a refined run has them: level 0 everywhere, level 2 in a patch, level 3 in a strip across
+  // the periodic edge (its cells' runs wrap), level 1 empty. Each grid covers only the cells its
+  // level occupies; the list must not notice.
+  const double support = 0.2, skin = 0.02;
+  const Vec lo(0, 0), hi(2, 2);
+  for (const std::array<bool, kDim> periodic : {std::array{true, false}, std::array{true, true}}) {
+    const Periodicity per(lo, hi, periodic);
+    NeighbourSearch search(lo, hi, per, support, skin, 3);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    Particles p;
+    const auto add = [&](double x0, double y0, double w, double h, int level, int count) {
+      for (int k = 0; k < count; ++k) {
+        const Vec r(per.wrap(0, x0 + w * u(rng)), per.wrap(1, y0 + h * u(rng)));
+        const std::size_t i = p.add(r, Vec::Zero(), 1.0, 1.0, Kind::kFluid);
+        p.level[i] = static_cast<std::uint8_t>(level);
+      }
+    };
+    add(0.0, 0.0, 2.0, 2.0, 0, 300);
+    add(0.8, 0.7, 0.4, 0.5, 2, 300);
+    add(1.92, 0.2, 0.16, 1.6, 3, 400);  // x in [1.92, 2) and [0, 0.08)
+    search.build(p, p.size());
+    expect_pairs_by_level(search, p, per, support, skin);
+    // Point queries reach every particle of each level within its reach, across the edge too.
+    for (const Vec& x : {Vec(1.99, 1.0), Vec(0.01, 0.3), Vec(1.0, 0.9)}) {
+      std::set<std::uint32_t> seen;
+      search.for_each_candidate(x, [&](std::uint32_t j) { seen.insert(j); });
+      for (std::uint32_t j = 0; j < p.size(); ++j) {
+        const double dx = per.delta(0, p.r[0][j] - x[0]), dy = per.delta(1, p.r[1][j] - x[1]);
+        if (dx * dx + dy * dy < search.radius() * search.radius()) {
+          EXPECT_EQ(seen.count(j), 1u) << j;
+        }
+      }
+    }
+  }
 }
 
 TEST(Refinement, PointQueriesByLevelVisitEveryParticleWithinItsLevelsReach) {

@@ -15,6 +15,12 @@
 // are elsewhere costs nothing (one grid sized for the finest pair made a coarse particle scan
 // 23 x 23 cells, most of them empty).
 //
+// A build (measured on the APR cylinder's 54 k particles at t = 25: 2.0 to 2.4 times faster than
+// a per-cell scan that pushed each accepted candidate) tests a row of cells as one run of
+// positions copied in cell order, keeping a candidate without a branch; each grid's cell
+// counts span only the cells its level occupies, and the rows are filled in chunks that
+// threads take as they come free (a row at a level interface costs more).
+//
 // A change of the particle set (open boundaries, later splitting and merging) is followed by
 // update() instead of a build: the kept particles keep their rows and reference positions, an
 // added particle takes its present position as its reference, and the list is then the one a
@@ -107,18 +113,37 @@ class NeighbourSearch {
   }
 
  private:
-  // The cells of one level's particles (of all, with one level): row-major over the box, the
-  // particles of cell c being sorted[start[c] ...), and the range of cells they occupy.
+  // The cells of one level's particles (of all, with one level) over the box, and the range of
+  // cells they occupy (the whole grid along a periodic axis): the particles of the occupied
+  // cell c (local_cell(), row-major over that range) are sorted[start[c] ...).
   struct Grid {
     int level = 0;
     std::array<int, kDim> cells{};
     std::array<double, kDim> inv_cell{};
     std::array<int, kDim> used_lo{}, used_hi{};  // empty when used_lo > used_hi
+    int used_nx = 0;
     std::vector<std::uint32_t> start;
     std::vector<std::uint32_t> sorted;
+    std::array<std::vector<double>, kDim> sorted_r;  // the positions of sorted, at the sort
+  };
+  // A chunk of rows while a list is filled: the used entries of a buffer that only grows.
+  struct RowBuffer {
+    std::vector<std::uint32_t> data;
+    std::size_t used = 0;
+    // Room for n more entries past the used ones.
+    std::uint32_t* room(std::size_t n) {
+      if (used + n > data.size()) data.resize(std::max(2 * data.size(), used + n));
+      return data.data() + used;
+    }
+    void push(std::uint32_t j) { *room(1) = j, ++used; }
   };
 
   int cell_coordinate(const Grid& g, int d, double x) const;
+  // The index into g.start of the occupied cell (cx, cy).
+  static std::size_t local_cell(const Grid& g, int cx, int cy) {
+    return static_cast<std::size_t>(cy - g.used_lo[1]) * static_cast<std::size_t>(g.used_nx) +
+           static_cast<std::size_t>(cx - g.used_lo[0]);
+  }
   std::size_t grid_of(std::size_t i) const { return finest_ == 0 ? 0 : level_[i]; }
   int point_rings(const Grid& g, double reach) const {
     const double inv_cell = std::max(g.inv_cell[0], g.inv_cell[1]);
@@ -135,28 +160,40 @@ class NeighbourSearch {
   // cells' order.
   template <class Visit>
   void scan(const std::array<std::vector<double>, kDim>& r, std::size_t i, Visit&& visit) const;
-  // Calls f(j) for every particle of grid g in the cells `rings` around (x, y)'s.
-  template <class F>
-  void scan_grid(const Grid& g, double x, double y, int rings, F&& f) const {
+  // Appends to out what scan(r, i, ·) visits, in the same order, from the sorted positions of
+  // the last sort: each row of cells is one run of the sorted arrays, tested without a branch.
+  void append_row(const std::array<std::vector<double>, kDim>& r, std::size_t i,
+                  RowBuffer& out) const;
+  // The cells [from, to] of grid g within `rings` of (x, y)'s, unwrapped along a periodic axis
+  // (each cell once) and clipped to the occupied ones along the others; false when none is.
+  bool cell_window(const Grid& g, double x, double y, int rings, std::array<int, kDim>& from,
+                   std::array<int, kDim>& to) const {
     static_assert(kDim == 2);
-    std::array<int, kDim> from{}, to{};
+    if (g.used_nx == 0) return false;  // no particle of its level
     for (int d = 0; d < kDim; ++d) {
       const auto k = static_cast<std::size_t>(d);
       const int c = cell_coordinate(g, d, d == 0 ? x : y);
       if (periodicity_.periodic(d)) {
-        const bool all = 2 * rings + 1 >= g.cells[k];  // each cell once
+        const bool all = 2 * rings + 1 >= g.cells[k];
         from[k] = all ? 0 : c - rings;
         to[k] = all ? g.cells[k] - 1 : c + rings;
       } else {
         from[k] = std::max(c - rings, g.used_lo[k]);
         to[k] = std::min(c + rings, g.used_hi[k]);
-        if (from[k] > to[k]) return;
+        if (from[k] > to[k]) return false;
       }
     }
+    return true;
+  }
+  // Calls f(j) for every particle of grid g in the cells `rings` around (x, y)'s.
+  template <class F>
+  void scan_grid(const Grid& g, double x, double y, int rings, F&& f) const {
+    std::array<int, kDim> from{}, to{};
+    if (!cell_window(g, x, y, rings, from, to)) return;
     for (int oy = from[1]; oy <= to[1]; ++oy) {
       const int cy = wrap_cell(g, 1, oy);
       for (int ox = from[0]; ox <= to[0]; ++ox) {
-        const std::size_t cell = static_cast<std::size_t>(cy) * g.cells[0] + wrap_cell(g, 0, ox);
+        const std::size_t cell = local_cell(g, wrap_cell(g, 0, ox), cy);
         for (std::uint32_t k = g.start[cell]; k < g.start[cell + 1]; ++k) f(g.sorted[k]);
       }
     }
@@ -182,8 +219,8 @@ class NeighbourSearch {
   std::vector<std::uint32_t> cell_;  // each particle's cell (of its level's grid) at a build
   std::vector<std::uint32_t> offsets_;
   std::vector<std::uint32_t> indices_;
-  std::vector<std::vector<std::uint32_t>> thread_buffers_;  // build scratch, one per thread
-  std::array<std::vector<double>, kDim> built_at_;          // positions at the last build
+  std::vector<RowBuffer> thread_buffers_;           // build scratch, one per chunk of rows
+  std::array<std::vector<double>, kDim> built_at_;  // positions at the last build
   std::size_t rows_ = 0;
   std::size_t built_size_ = 0;
   std::size_t builds_ = 0;

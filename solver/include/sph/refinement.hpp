@@ -121,12 +121,19 @@ class Refinement final : public Module {
     std::int64_t into = -1;
   };
 
+  // Each of the particles [0, rows)'s distance to the regions of its own level and of the next
+  // finer one (+infinity where it has none, or is not fluid): the strays and the splits ask for
+  // them at every step, so they are found once, in parallel.
+  struct RegionDistances {
+    std::vector<double> own, finer;
+  };
+  RegionDistances region_distances(const Particles& p, std::size_t rows) const;
   // Whether particle i (active, fluid) should split into the next level.
   bool wants_split(const Particles& p, std::size_t i) const;
   // The strays among the active particles [0, rows), none of them a child of the families
   // `merging`, grouped as the header says; deterministic (by index).
   std::vector<Coalescence> gather_strays(const Particles& p, const NeighbourSearch& nb,
-                                         std::size_t rows,
+                                         std::size_t rows, const RegionDistances& distances,
                                          const std::unordered_set<std::int64_t>& merging) const;
   // Splits the particles `parents` into children with the values `child_u`, `child_rho` (4 per
   // parent, in order), merges the families `merging` and coalesces the strays `strays`: the

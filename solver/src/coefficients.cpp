@@ -79,7 +79,7 @@ CoefficientAnalysis analyse_coefficients(const std::vector<double>& t,
   }
   level /= std::max(1, n_half);
   const double amplitude = 0.5 * (hi - lo);
-  a.cl_amplitude = 0.5 * (hi - lo);
+  a.cl_amplitude = a.cl_peak_amplitude = amplitude;
   if (amplitude < prm.min_amplitude) return a;
 
   // Up-crossings of the mean with hysteresis.
@@ -138,7 +138,13 @@ CoefficientAnalysis analyse_coefficients(const std::vector<double>& t,
     wlo = std::min(wlo, s[k]);
     whi = std::max(whi, s[k]);
   }
-  a.cl_amplitude = 0.5 * (whi - wlo);
+  // The amplitude of the periodic lift: each period's half peak-to-peak, averaged over the
+  // window's periods. The half-range over the whole window is one noisy peak's (of a weakly
+  // compressible run's acoustic noise) and grows with the window; it is cl_peak_amplitude.
+  double amp_sum = 0.0;
+  for (std::size_t p = first; p < np; ++p) amp_sum += amp[p];
+  a.cl_amplitude = amp_sum / static_cast<double>(np - first);
+  a.cl_peak_amplitude = 0.5 * (whi - wlo);
   a.cl_rms = std::sqrt(time_mean(t, dev2, a.window_start, a.window_end));
   const double f = a.periods / (a.window_end - a.window_start);
   a.strouhal = f * prm.length / prm.velocity;
@@ -151,6 +157,7 @@ nlohmann::json to_json(const CoefficientAnalysis& a) {
       {"cd_mean", a.cd_mean},
       {"cl_mean", a.cl_mean},
       {"cl_amplitude", a.cl_amplitude},
+      {"cl_peak_amplitude", a.cl_peak_amplitude},
       {"cl_rms", a.cl_rms},
       {"strouhal", a.periodic ? nlohmann::json(a.strouhal) : nlohmann::json()},
       {"window", {{"start", a.window_start}, {"end", a.window_end}, {"periods", a.periods}}},

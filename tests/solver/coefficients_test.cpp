@@ -47,6 +47,26 @@ TEST(Coefficients, ShedsAtTheLiftFrequencyWithItsAmplitudeAndMeanDrag) {
   EXPECT_GE(a.periods, 5);
 }
 
+TEST(Coefficients, TheLiftAmplitudeIsThePeriodsNotTheirNoisiestPeak) {
+  // C_L = 0.3 sin(2π t / 6) with one burst of noise (+0.045 over a tenth of a period) on one
+  // peak: the amplitude is the periods' mean, which the burst moves by its height over the
+  // number of periods, while the half-range over the window takes half of it, however many.
+  const double two_pi = 2.0 * std::numbers::pi;
+  const History h = sampled([](double) { return 1.35; },
+                            [&](double t) {
+                              const double burst = std::abs(t - 43.5) < 0.3 ? 0.045 : 0.0;
+                              return 0.3 * std::sin(two_pi * t / 6.0) + burst;
+                            });
+  CoefficientAnalysisParams prm;
+  prm.smoothing = 0.25;
+  const CoefficientAnalysis a = analyse_coefficients(h.t, h.cd, h.cl, prm);
+  ASSERT_TRUE(a.periodic);
+  ASSERT_GE(a.periods, 5);
+  EXPECT_LE(a.window_start, 42.0);
+  EXPECT_NEAR(a.cl_peak_amplitude, 0.3 + 0.0225, 0.004);
+  EXPECT_NEAR(a.cl_amplitude, 0.3 + 0.0225 / a.periods, 0.003);
+}
+
 TEST(Coefficients, AWakeWhoseLiftOnlyFlickersIsSteady) {
   // A steady wake (C_D settling to 1.52) whose lift flickers with 0.05 at t ≈ 32 and keeps a
   // ±0.015 ripple (noise above the hysteresis band, below min_amplitude): no shedding, and

@@ -6,9 +6,11 @@
 //     that the noise does not add crossings. Consecutive up-crossings bound whole periods. The
 //     averaging window is the last run of whole periods whose C_L amplitude and length are both
 //     within `tolerance` of the last period's (the transient of the wake's growth is left out).
-//     Over the window: cd_mean, the time mean of C_D; cl_amplitude, half the peak-to-peak of the
-//     smoothed C_L; cl_rms, its root-mean-square departure from its mean; the Strouhal number
-//     St = f L / U with f = periods / window length.
+//     Over the window: cd_mean, the time mean of C_D; cl_amplitude, the mean over its periods of
+//     each period's half peak-to-peak of the smoothed C_L (cl_peak_amplitude: half its
+//     peak-to-peak over the whole window, which the largest noisy peak sets); cl_rms, its
+//     root-mean-square departure from its mean; the Strouhal number St = f L / U with
+//     f = periods / window length.
 //   A steady wake: when the smoothed C_L varies by less than `min_amplitude` (half
 //     peak-to-peak) over the last half of the record, or over every period of the window, there
 //     is no shedding; cd_final is the mean
@@ -34,6 +36,7 @@ struct CoefficientAnalysis {
   int periods = 0;
   double window_start = 0.0, window_end = 0.0;
   double cd_mean = 0.0, cl_mean = 0.0, cl_amplitude = 0.0, cl_rms = 0.0, strouhal = 0.0;
+  double cl_peak_amplitude = 0.0;  // half the peak-to-peak over the whole window
   double cd_final = 0.0, cl_final = 0.0;
   double final_start = 0.0;  // the start of the final window of cd_final
 };

@@ -15,7 +15,7 @@
 // are elsewhere costs nothing (one grid sized for the finest pair made a coarse particle scan
 // 23 x 23 cells, most of them empty).
 //
-// A build (measured on the APR cylinder's 54 k particles at t = 25: 2.0 to 2.4 times faster than
+// A build (measured on the APR cylinder's 54 k particles at t = 25: 1.8 to 2.0 times faster than
 // a per-cell scan that pushed each accepted candidate) tests a row of cells as one run of
 // positions copied in cell order, keeping a candidate without a branch; each grid's cell
 // counts span only the cells its level occupies, and the rows are filled in chunks that

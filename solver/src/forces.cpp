@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "sph/mls.hpp"
 #include "sph/pair_view.hpp"
 #include "sph/probes.hpp"
+#include "sph/refinement.hpp"
+#include "sph/refinement_region.hpp"
 
 namespace sph {
 namespace {
@@ -92,6 +95,10 @@ Forces::Forces(const Scene& scene, const Bodies& bodies, std::filesystem::path o
       dx_(scene.dx),
       out_dir_(std::move(out_dir)) {
   const std::size_t nb = bodies.count();
+  const RefinementRegions regions = refinement_regions(scene, &bodies);
+  for (std::size_t b = 0; b < nb; ++b) {
+    surface_level_.push_back(surface_level(regions, bodies.geometry(b), scene.dx));
+  }
   step_.assign(nb, {});
   impulse_.assign(nb, {});
   recirculation_.assign(nb, 0.0);
@@ -299,23 +306,34 @@ void Forces::write_surface_pressure(const StageContext& ctx) {
         out_dir_ / "surface_pressure.csv",
         std::vector<std::string>{"t", "body", "s", "x", "y", "cp"}, surface_resume_time_);
   }
-  // p_∞: the mean pressure of the inflow buffer.
+  // p_∞: the mean pressure of the fluid within one reference length downstream of the inflow
+  // buffer. (Not the buffer's own: it holds ρ0, so p = 0, whatever the level of the channel's
+  // pressure; in the APR cylinder the fluid there sat 0.02 ρU² above it.)
+  const Particles& p = ctx.particles;
+  double x_in = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < ctx.rows; ++i) {
+    if (p.kind[i] == Kind::kInflow) x_in = std::max(x_in, p.r[0][i]);
+  }
   double p_inf = 0.0;
   std::size_t n_in = 0;
   for (std::size_t i = 0; i < ctx.rows; ++i) {
-    if (ctx.particles.kind[i] != Kind::kInflow) continue;
-    p_inf += ctx.physics.pressure(ctx.particles.rho[i]);
+    if (p.kind[i] != Kind::kFluid || p.r[0][i] < x_in || p.r[0][i] > x_in + l_ref_) continue;
+    p_inf += ctx.physics.pressure(p.rho[i]);
     ++n_in;
   }
   if (n_in > 0) p_inf /= static_cast<double>(n_in);
   const double scale = 2.0 / (rho0_ * u_ref_ * u_ref_);
   for (std::size_t b = 0; b < bodies_.count(); ++b) {
-    const auto outline = bodies_.geometry(b).outline(dx_);
+    // At the spacing and with the kernel of the level the surface lies in: the coarsest
+    // kernel's support spans the whole body in a refined run.
+    const int level = surface_level_[b];
+    const auto outline = bodies_.geometry(b).outline(dx_ / static_cast<double>(1 << level));
+    const WendlandC2& kernel = ctx.physics.levels.of_level(level);
     double s = 0.0;
     for (std::size_t k = 0; k < outline.size(); ++k) {
       if (k > 0) s += (outline[k].point - outline[k - 1].point).norm();
       const Vec& r = outline[k].point;
-      const double pw = interpolate_pressure(ctx.particles, ctx.neighbours, ctx.physics, r);
+      const double pw = interpolate_pressure(p, ctx.neighbours, ctx.physics, kernel, r);
       surface_csv_->write_row(ctx.t, bodies_.spec(b).name, {s, r[0], r[1], scale * (pw - p_inf)});
     }
   }

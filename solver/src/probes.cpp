@@ -39,10 +39,15 @@ double height(const Particles& p, std::size_t rows, double floor, double x, doub
 
 double interpolate_pressure(const Particles& particles, const NeighbourSearch& neighbours,
                             const Physics& physics, const Vec& x) {
+  return interpolate_pressure(particles, neighbours, physics, physics.kernel, x);
+}
+
+double interpolate_pressure(const Particles& particles, const NeighbourSearch& neighbours,
+                            const Physics& physics, const WendlandC2& kernel, const Vec& x) {
   MlsMoments mom;
   MlsField fp;
   const auto fluid = [&](std::uint32_t j) { return particles.kind[j] == Kind::kFluid; };
-  for_each_point_pair(particles, neighbours, physics.kernel, x, fluid, [&](const PointPair& q) {
+  for_each_point_pair(particles, neighbours, kernel, x, fluid, [&](const PointPair& q) {
     const double rho = particles.rho[q.j];
     const double w = q.w * particles.m[q.j] / rho;
     mom.add(w, q.xs, q.ys);

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "channel_cases.hpp"
@@ -34,6 +35,39 @@ json run_case(const json& j, Collector& rec) {
   RunControl control;
   EXPECT_EQ(sim.run(rec, control), RunOutcome::kFinished);
   return sim.summary();
+}
+
+// The rows t,body,s,x,y,cp of surface_pressure.csv at time t: the points and their C_p.
+struct SurfacePressure {
+  std::vector<Vec> points;
+  std::vector<double> cp;
+  // C_p at the point nearest x.
+  double at(const Vec& x) const {
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < points.size(); ++k) {
+      if ((points[k] - x).norm() < (points[best] - x).norm()) best = k;
+    }
+    return cp.at(best);
+  }
+};
+
+SurfacePressure read_surface_pressure(const std::filesystem::path& path, double t) {
+  SurfacePressure out;
+  std::ifstream csv(path);
+  std::string line;
+  std::getline(csv, line);
+  while (std::getline(csv, line)) {
+    std::vector<double> v;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) {
+      v.push_back(cell == "cylinder" ? 0.0 : std::stod(cell));
+    }
+    EXPECT_EQ(v.size(), 6u) << line;
+    if (v.size() != 6u || v[0] != t) continue;
+    out.points.emplace_back(v[3], v[4]);
+    out.cp.push_back(v[5]);
+  }
+  return out;
 }
 
 TEST(OpenChannel, EmptyChannelKeepsAUniformFlowAndItsParticleCount) {
@@ -134,6 +168,35 @@ TEST(Forces, BodyAtRestInFluidAtRestFeelsNoForce) {
   EXPECT_LT(s["diagnostics"]["max_speed"].get<double>(), 1e-6);
 }
 
+TEST(Forces, ARefinedRunSamplesTheSurfacePressureAtItsSurfaceLevel) {
+  // The cylinder of the test below in a band one level finer (D/Δx 20 at the body), to t = 2:
+  // the surface pressure is sampled at the band's spacing with the band's kernel (the coarse
+  // kernel's support is 0.8 D wide there), so the front is a stagnation point and the rear
+  // sucks, on both halves alike.
+  json j = test::channel_case(0.1, 2.0, 20.0, -4.0, 10.0, 8.0);
+  j["damping"] = {{"width", 3.0}};
+  j["refinement"] = {{{"level", 1}, {"body", "cylinder"}, {"distance", 0.4}}};
+  const std::filesystem::path out = test::fresh_dir("cylinder_re20_refined");
+  RunOptions options;
+  options.out_dir = out;
+  Simulation sim = assemble(make_scene(Case::from_json(j)), options);
+  Collector rec;
+  RunControl control;
+  ASSERT_EQ(sim.run(rec, control), RunOutcome::kFinished);
+  const SurfacePressure surface = read_surface_pressure(out / "surface_pressure.csv", 2.0);
+  std::filesystem::remove_all(out);
+  const double spacing = 0.05, circumference = std::numbers::pi;
+  EXPECT_NEAR(static_cast<double>(surface.points.size()), circumference / spacing, 2.0);
+  const double front = surface.at(Vec(-0.5, 0.0)), rear = surface.at(Vec(0.5, 0.0));
+  EXPECT_GT(front, 0.9) << "C_p at the front stagnation point";
+  EXPECT_LT(front, 1.6);
+  EXPECT_LT(rear, 0.0) << "C_p at the rear";
+  for (std::size_t k = 0; k < surface.points.size(); ++k) {
+    const Vec& x = surface.points[k];
+    EXPECT_NEAR(surface.cp[k], surface.at(Vec(x[0], -x[1])), 0.05) << "at " << x.transpose();
+  }
+}
+
 TEST(Forces, CylinderAtRe20HasDragOfTheRightOrderAndNoLift) {
   // D/Δx = 10, a short channel (blockage 1/8), to t = 8 D/U: the wake is still growing and the
   // drag is above its steady value (2.05 unconfined; more with this blockage), but it must be
@@ -151,31 +214,11 @@ TEST(Forces, CylinderAtRe20HasDragOfTheRightOrderAndNoLift) {
   ASSERT_EQ(sim.run(rec, control), RunOutcome::kFinished);
   const json s = sim.summary();
   {
-    // t,body,s,x,y,cp rows of the last snapshot (t = 8).
-    std::ifstream csv(out / "surface_pressure.csv");
-    std::string line;
-    std::getline(csv, line);
-    std::vector<Vec> points;
-    std::vector<double> cp;
-    while (std::getline(csv, line)) {
-      std::vector<double> v;
-      std::stringstream row(line);
-      for (std::string cell; std::getline(row, cell, ',');) {
-        v.push_back(cell == "cylinder" ? 0.0 : std::stod(cell));
-      }
-      ASSERT_EQ(v.size(), 6u) << line;
-      if (v[0] != 8.0) continue;
-      points.emplace_back(v[3], v[4]);
-      cp.push_back(v[5]);
-    }
+    // The last snapshot's (t = 8).
+    const SurfacePressure surface = read_surface_pressure(out / "surface_pressure.csv", 8.0);
+    const auto& [points, cp] = surface;
     ASSERT_GT(points.size(), 20u);
-    const auto at = [&](const Vec& x) {
-      std::size_t best = 0;
-      for (std::size_t k = 1; k < points.size(); ++k) {
-        if ((points[k] - x).norm() < (points[best] - x).norm()) best = k;
-      }
-      return cp[best];
-    };
+    const auto at = [&](const Vec& x) { return surface.at(x); };
     const double front = at(Vec(-0.5, 0.0)), rear = at(Vec(0.5, 0.0));
     EXPECT_GT(front, 0.9) << "C_p at the front stagnation point";
     EXPECT_LT(front, 1.6);

@@ -89,6 +89,7 @@ class Forces final : public Module {
   const Bodies& bodies_;
   double rho0_, u_ref_, l_ref_;
   double dx_;
+  std::vector<int> surface_level_;  // per body: the refinement level its surface lies in
   std::filesystem::path out_dir_;
   std::unique_ptr<CsvFile> csv_, surface_csv_;
   std::optional<double> resume_time_, surface_resume_time_;

@@ -20,9 +20,12 @@
 
 namespace sph {
 
-// The pressure interpolated at x from the fluid particles (needs a valid neighbour list).
+// The pressure interpolated at x from the fluid particles (needs a valid neighbour list), with
+// the coarsest level's kernel, or with `kernel` (that of the level x lies in, in a refined run).
 double interpolate_pressure(const Particles& particles, const NeighbourSearch& neighbours,
                             const Physics& physics, const Vec& x);
+double interpolate_pressure(const Particles& particles, const NeighbourSearch& neighbours,
+                            const Physics& physics, const WendlandC2& kernel, const Vec& x);
 
 class Probes final : public Module {
  public:

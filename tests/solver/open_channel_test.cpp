@@ -30,8 +30,11 @@ class Collector : public Observer {
   std::vector<Sample> samples;
 };
 
-json run_case(const json& j, Collector& rec) {
-  Simulation sim = assemble(make_scene(Case::from_json(j)));
+// Runs j to its end (writing into out_dir where it is given) and returns its summary.
+json run_case(const json& j, Collector& rec, const std::filesystem::path& out_dir = {}) {
+  RunOptions options;
+  options.out_dir = out_dir;
+  Simulation sim = assemble(make_scene(Case::from_json(j)), options);
   RunControl control;
   EXPECT_EQ(sim.run(rec, control), RunOutcome::kFinished);
   return sim.summary();
@@ -50,6 +53,18 @@ struct SurfacePressure {
     return cp.at(best);
   }
 };
+
+// A cylinder's front is a stagnation point and its rear sucks, on both halves alike.
+void expect_stagnation_front_and_suction_rear(const SurfacePressure& surface) {
+  const double front = surface.at(Vec(-0.5, 0.0)), rear = surface.at(Vec(0.5, 0.0));
+  EXPECT_GT(front, 0.9) << "C_p at the front stagnation point";
+  EXPECT_LT(front, 1.6);
+  EXPECT_LT(rear, 0.0) << "C_p at the rear";
+  for (std::size_t k = 0; k < surface.points.size(); ++k) {
+    const Vec& x = surface.points[k];
+    EXPECT_NEAR(surface.cp[k], surface.at(Vec(x[0], -x[1])), 0.05) << "at " << x.transpose();
+  }
+}
 
 SurfacePressure read_surface_pressure(const std::filesystem::path& path, double t) {
   SurfacePressure out;
@@ -177,24 +192,14 @@ TEST(Forces, ARefinedRunSamplesTheSurfacePressureAtItsSurfaceLevel) {
   j["damping"] = {{"width", 3.0}};
   j["refinement"] = {{{"level", 1}, {"body", "cylinder"}, {"distance", 0.4}}};
   const std::filesystem::path out = test::fresh_dir("cylinder_re20_refined");
-  RunOptions options;
-  options.out_dir = out;
-  Simulation sim = assemble(make_scene(Case::from_json(j)), options);
   Collector rec;
-  RunControl control;
-  ASSERT_EQ(sim.run(rec, control), RunOutcome::kFinished);
+  run_case(j, rec, out);
   const SurfacePressure surface = read_surface_pressure(out / "surface_pressure.csv", 2.0);
   std::filesystem::remove_all(out);
-  const double spacing = 0.05, circumference = std::numbers::pi;
-  EXPECT_NEAR(static_cast<double>(surface.points.size()), circumference / spacing, 2.0);
-  const double front = surface.at(Vec(-0.5, 0.0)), rear = surface.at(Vec(0.5, 0.0));
-  EXPECT_GT(front, 0.9) << "C_p at the front stagnation point";
-  EXPECT_LT(front, 1.6);
-  EXPECT_LT(rear, 0.0) << "C_p at the rear";
-  for (std::size_t k = 0; k < surface.points.size(); ++k) {
-    const Vec& x = surface.points[k];
-    EXPECT_NEAR(surface.cp[k], surface.at(Vec(x[0], -x[1])), 0.05) << "at " << x.transpose();
-  }
+  const double band_dx = 0.5 * j["dx"].get<double>();  // level 1
+  const double circumference = std::numbers::pi;       // D = 1
+  EXPECT_NEAR(static_cast<double>(surface.points.size()), circumference / band_dx, 2.0);
+  expect_stagnation_front_and_suction_rear(surface);
 }
 
 TEST(Forces, CylinderAtRe20HasDragOfTheRightOrderAndNoLift) {
@@ -206,28 +211,12 @@ TEST(Forces, CylinderAtRe20HasDragOfTheRightOrderAndNoLift) {
   json j = test::channel_case(0.1, 8.0, 20.0, -4.0, 10.0, 8.0);
   j["damping"] = {{"width", 3.0}};
   const std::filesystem::path out = test::fresh_dir("cylinder_re20");
-  RunOptions options;
-  options.out_dir = out;
-  Simulation sim = assemble(make_scene(Case::from_json(j)), options);
   Collector rec;
-  RunControl control;
-  ASSERT_EQ(sim.run(rec, control), RunOutcome::kFinished);
-  const json s = sim.summary();
-  {
-    // The last snapshot's (t = 8).
-    const SurfacePressure surface = read_surface_pressure(out / "surface_pressure.csv", 8.0);
-    const auto& [points, cp] = surface;
-    ASSERT_GT(points.size(), 20u);
-    const auto at = [&](const Vec& x) { return surface.at(x); };
-    const double front = at(Vec(-0.5, 0.0)), rear = at(Vec(0.5, 0.0));
-    EXPECT_GT(front, 0.9) << "C_p at the front stagnation point";
-    EXPECT_LT(front, 1.6);
-    EXPECT_LT(rear, 0.0) << "C_p at the rear";
-    for (std::size_t k = 0; k < points.size(); ++k) {
-      const Vec mirror(points[k][0], -points[k][1]);
-      EXPECT_NEAR(cp[k], at(mirror), 0.05) << "at " << points[k].transpose();
-    }
-  }
+  const json s = run_case(j, rec, out);
+  // The last snapshot's (t = 8).
+  const SurfacePressure surface = read_surface_pressure(out / "surface_pressure.csv", 8.0);
+  ASSERT_GT(surface.points.size(), 20u);
+  expect_stagnation_front_and_suction_rear(surface);
   std::filesystem::remove_all(out);
   const json& c = s["coefficients"];
   const double cd = c["cd_final"].get<double>();

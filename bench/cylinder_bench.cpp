@@ -5,18 +5,23 @@
 //   --apr: cases/cylinder_re100_apr.json (the large domain, blockage 2 %) with D/Δx at the body
 //   20, 40 and 80 (--resolutions): the far field and the coarse levels stay, the finest body
 //   band is dropped (20) or a band of half the width is added one level finer (80). The saving
-//   against the uniform lattice at the finest Δx is in the table. About 80 min at 40.
+//   against the uniform lattice at the finest Δx is in the table. About 80 min at 40 with one
+//   Δt for all levels, 45 min multi-rate (the case's default).
+//   --compare-stepping (with --apr): each resolution twice, one Δt for all levels and multi-rate
+//   (scheme.multirate), with the multi-rate run's speed-up and its differences from the other.
 // Speed against error: particles, wall time, mean C_D, C_L amplitude and St of each run and their
 // errors against the mean of the references (reference/cylinder.md: C_D 1.356, C_L
 // amplitude 0.297, St 0.167, the means of Braza, Liu, Calhoun, Russell & Wang). Not a test: it
 // prints a table, writes DIR/cylinder_re100.csv (DIR/cylinder_re100_apr.csv) and a plot of C_D
 // and C_L against time with the references' band (.png beside it).
 // Run from the project root: bench-cylinder [--out DIR] [--threads N] [--apr]
-//   [--resolutions a b c] [--end-time T].
+//   [--compare-stepping] [--resolutions a b c] [--end-time T].
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "bench_case.hpp"
 #include "bench_table.hpp"
@@ -36,6 +41,7 @@ struct Options {
   std::vector<double> resolutions;  // D/dx (at the body with --apr)
   double end_time = 0.0;            // 0: the case's
   bool apr = false;
+  bool compare_stepping = false;
 };
 
 // The references' means (cylinder.md, Re = 100) and their band, widened by about 5 % (the
@@ -46,6 +52,7 @@ constexpr double kAprCdLo = 1.31, kAprCdHi = 1.39, kAprClLo = 0.30, kAprClHi = 0
 
 struct Run {
   double resolution = 0.0;
+  std::optional<bool> multirate;  // set by --compare-stepping
   std::vector<double> t, cd, cl;
   json summary;
 };
@@ -92,7 +99,7 @@ void set_body_resolution(json& j, double resolution) {
   j["refinement"] = regions;
 }
 
-Run run(json j, double resolution, const Options& o) {
+Run run(json j, double resolution, const Options& o, std::optional<bool> multirate) {
   if (o.apr) {
     set_body_resolution(j, resolution);
   } else {
@@ -100,6 +107,14 @@ Run run(json j, double resolution, const Options& o) {
     sph::apply_override(j, fmt::format("dx={}", d / resolution));
   }
   if (o.end_time > 0) sph::apply_override(j, fmt::format("end_time={}", o.end_time));
+  if (multirate) {
+    j["scheme"]["multirate"] = *multirate;
+    // One Δt for all levels: one skin for all, one finest spacing (the value tuned for it; the
+    // case's is in each level's own spacing, for multi-rate steps).
+    int finest = 0;
+    for (const json& r : j["refinement"]) finest = std::max(finest, r["level"].get<int>());
+    if (!*multirate) j["scheme"]["neighbour_skin"] = 1.0 / static_cast<double>(1 << finest);
+  }
   sph::RunOptions options;
   options.threads = o.threads;
   sph::Simulation sim = sph::assemble(sph::make_scene(sph::Case::from_json(j)), options);
@@ -107,6 +122,7 @@ Run run(json j, double resolution, const Options& o) {
              sim.rows(), sim.particles().size() - sim.rows(), sim.scene().input.end_time);
   Run r;
   r.resolution = resolution;
+  r.multirate = multirate;
   Recorder recorder(r);
   sph::RunControl control;
   sim.run(recorder, control);
@@ -136,7 +152,13 @@ int main(int argc, char** argv) {
       ->expected(1, 6);
   app.add_flag("--apr", o.apr, "The refined case on the large domain");
   app.add_option("--end-time", o.end_time, "End time of each run (default: the case's)");
+  app.add_flag("--compare-stepping", o.compare_stepping,
+               "With --apr: each resolution with one Δt for all levels and multi-rate");
   CLI11_PARSE(app, argc, argv);
+  if (o.compare_stepping && !o.apr) {
+    fmt::print(stderr, "--compare-stepping needs --apr (the uniform case has one level)\n");
+    return 2;
+  }
   if (o.resolutions.empty()) {
     o.resolutions =
         o.apr ? std::vector<double>{20.0, 40.0, 80.0} : std::vector<double>{10.0, 12.5, 16.0};
@@ -145,26 +167,48 @@ int main(int argc, char** argv) {
   try {
     const json base = sph::bench::read_case("cases/" + name + ".json");
     std::vector<Run> runs;
-    for (double n : o.resolutions) runs.push_back(run(base, n, o));
+    for (double n : o.resolutions) {
+      if (o.compare_stepping) {
+        runs.push_back(run(base, n, o, false));
+        runs.push_back(run(base, n, o, true));
+      } else {
+        runs.push_back(run(base, n, o, std::nullopt));
+      }
+    }
 
-    sph::bench::Table table({"D/dx", "particles", "uniform_equivalent", "saving", "steps", "wall_s",
-                             "particle_steps_per_s", "neighbours_share", "cd_mean", "cd_err",
-                             "cl_amplitude", "cl_err", "strouhal", "st_err", "periods"});
+    sph::bench::Table table({"D/dx", "stepping", "particles", "uniform_equivalent", "saving",
+                             "steps", "wall_s", "speed_up", "particle_steps_per_s",
+                             "neighbours_share", "cd_mean", "cd_err", "cl_amplitude", "cl_err",
+                             "strouhal", "st_err", "periods"});
     using sph::bench::Table;
-    for (const Run& r : runs) {
+    const auto coefficient = [](const Run& r, const char* key) {
+      return number_or_nan(r.summary["coefficients"], key);
+    };
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const Run& r = runs[k];
+      // A multi-rate run against the single-Δt run of its resolution, just before it.
+      const Run* single = r.multirate.value_or(false) ? &runs[k - 1] : nullptr;
       const json& c = r.summary["coefficients"];
       const double cd = number_or_nan(c, "cd_mean"), cl = number_or_nan(c, "cl_amplitude"),
                    st = number_or_nan(c, "strouhal");
       const double particles = r.summary["particles"].get<double>();
       const double uniform = r.summary.value("uniform_equivalent_particles", particles);
       const double wall = r.summary["wall_s"].get<double>();
+      const bool multi = r.summary["dt"].value("multirate", false);
+      // Against the single-Δt run: its speed-up, and the differences in place of the errors.
+      const auto error = [&](double v, const char* key, double ref) {
+        return single ? percent(v, coefficient(*single, key)) + " vs 1 dt" : percent(v, ref);
+      };
       table.add_row(
-          {Table::number(r.resolution), Table::number(particles), Table::number(uniform),
-           Table::number(uniform / particles), Table::number(r.summary["steps"].get<double>()),
-           Table::number(wall), Table::number(r.summary["particle_steps_per_s"].get<double>()),
+          {Table::number(r.resolution), multi ? "multi-rate" : "one dt", Table::number(particles),
+           Table::number(uniform), Table::number(uniform / particles),
+           Table::number(r.summary["steps"].get<double>()), Table::number(wall),
+           single ? Table::number(single->summary["wall_s"].get<double>() / wall) : "-",
+           Table::number(r.summary["particle_steps_per_s"].get<double>()),
            Table::number(r.summary["modules"].value("neighbours", 0.0) / wall), Table::number(cd),
-           percent(cd, kCdRef), Table::number(cl), percent(cl, kClRef), Table::number(st),
-           percent(st, kStRef), Table::number(c["window"].value("periods", 0))});
+           error(cd, "cd_mean", kCdRef), Table::number(cl), error(cl, "cl_amplitude", kClRef),
+           Table::number(st), error(st, "strouhal", kStRef),
+           Table::number(c["window"].value("periods", 0))});
     }
     table.print(fmt::format(
         "Cylinder, Re = 100, {} threads: errors against the references' means (C_D {}, C_L "
@@ -182,10 +226,12 @@ int main(int argc, char** argv) {
     double t_end = 0.0;
     for (std::size_t k = 0; k < runs.size(); ++k) {
       const auto& c = colours[k % colours.size()];
-      sph::PlotSeries cd{fmt::format("C_D, D/dx = {}", runs[k].resolution), runs[k].t, runs[k].cd,
-                         false, c};
-      sph::PlotSeries cl{fmt::format("C_L, D/dx = {}", runs[k].resolution), runs[k].t, runs[k].cl,
-                         false, c};
+      const std::string stepping =
+          runs[k].multirate ? (*runs[k].multirate ? ", multi-rate" : ", one dt") : "";
+      sph::PlotSeries cd{fmt::format("C_D, D/dx = {}{}", runs[k].resolution, stepping), runs[k].t,
+                         runs[k].cd, false, c};
+      sph::PlotSeries cl{fmt::format("C_L, D/dx = {}{}", runs[k].resolution, stepping), runs[k].t,
+                         runs[k].cl, false, c};
       plot.series.push_back(std::move(cd));
       plot.series.push_back(std::move(cl));
       if (!runs[k].t.empty()) t_end = std::max(t_end, runs[k].t.back());

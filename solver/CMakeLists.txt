@@ -31,6 +31,7 @@ add_library(sph_solver
   src/refinement_region.cpp
   src/scene.cpp
   src/shifting.cpp
+  src/multirate_step.cpp
   src/simulation.cpp
   src/snapshot_writer.cpp
   src/still_water.cpp

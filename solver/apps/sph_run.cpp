@@ -33,13 +33,16 @@ extern "C" void request_stop(int) {
   if (g_control != nullptr) g_control->suspend.store(true);
 }
 
-// On a restart only the end time and the output intervals may change.
+// On a restart only the end time, the output intervals, the multi-rate stepping (which starts
+// from any step's end) and the neighbour list's skin may change.
 void check_restart_overrides(const std::vector<std::string>& sets) {
   for (const auto& s : sets) {
     const std::string key = s.substr(0, s.find('='));
-    if (key != "end_time" && key.rfind("output.", 0) != 0) {
+    if (key != "end_time" && key.rfind("output.", 0) != 0 && key != "scheme.multirate" &&
+        key != "scheme.neighbour_skin") {
       throw std::invalid_argument("--set " + key +
-                                  ": a restart may change only end_time and output.*");
+                                  ": a restart may change only end_time, output.*, "
+                                  "scheme.multirate and scheme.neighbour_skin");
     }
   }
 }

@@ -96,6 +96,7 @@ SchemeSpec read_scheme(JsonReader r) {
   r.require(s.h_over_dx >= 1 && s.h_over_dx <= 4, "h_over_dx", "must be in [1, 4]");
   s.shifting_cap = r.number("shifting_cap", s.shifting_cap);
   r.require(s.shifting_cap > 0 && s.shifting_cap <= 1, "shifting_cap", "must be in (0, 1]");
+  s.multirate = r.boolean("multirate", s.multirate);
   s.neighbour_skin = r.number("neighbour_skin", s.neighbour_skin);
   r.require(s.neighbour_skin >= 0 && s.neighbour_skin <= 4, "neighbour_skin", "must be in [0, 4]");
   s.shifting_scale = r.number("shifting_scale", s.shifting_scale);

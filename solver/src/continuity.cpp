@@ -32,17 +32,18 @@ struct LevelInterfaceSums {
   }
 };
 
-// Rows [lo, hi) of the pass.
+// Rows rows[lo .. hi) of the pass.
 template <class Pairs>
 [[gnu::always_inline]] inline void renormalise_rows(const Particles& particles, const Pairs& pairs,
-                                                    std::size_t lo, std::size_t hi,
-                                                    StageFields& fields) {
+                                                    const RowSet& rows, std::size_t lo,
+                                                    std::size_t hi, StageFields& fields) {
   constexpr bool kLevels = !Pairs::kUniform;
   const double* __restrict rho = particles.rho.data();
   const double* __restrict vol = fields.vol.data();
   const double* __restrict u = particles.u[0].data();
   const double* __restrict v = particles.u[1].data();
-  for (std::size_t i = lo; i < hi; ++i) {
+  for (std::size_t k = lo; k < hi; ++k) {
+    const std::size_t i = rows[k];
     const double rhoi = rho[i];
     double bxx = 0, bxy = 0, byy = 0, gx = 0, gy = 0, sx = 0, sy = 0;
     LevelInterfaceSums interface;  // refined runs only
@@ -89,32 +90,33 @@ template <class Pairs>
 
 // The single-resolution loop, multi-versioned (hot_loop.hpp).
 SPH_HOT_LOOP void uniform_renormalisation(const Particles& particles,
-                                          const PairView<UniformSmoothing>& pairs, std::size_t lo,
-                                          std::size_t hi, StageFields& fields) {
-  renormalise_rows(particles, pairs, lo, hi, fields);
+                                          const PairView<UniformSmoothing>& pairs,
+                                          const RowSet& rows, std::size_t lo, std::size_t hi,
+                                          StageFields& fields) {
+  renormalise_rows(particles, pairs, rows, lo, hi, fields);
 }
 // The refined one likewise.
 SPH_HOT_LOOP void level_renormalisation(const Particles& particles,
-                                        const PairView<LevelSmoothing>& pairs, std::size_t lo,
-                                        std::size_t hi, StageFields& fields) {
-  renormalise_rows(particles, pairs, lo, hi, fields);
+                                        const PairView<LevelSmoothing>& pairs, const RowSet& rows,
+                                        std::size_t lo, std::size_t hi, StageFields& fields) {
+  renormalise_rows(particles, pairs, rows, lo, hi, fields);
 }
 
 }  // namespace
 
 void compute_renormalisation(const Particles& particles, const NeighbourSearch& neighbours,
-                             const Physics& physics, std::size_t rows, StageFields& fields) {
+                             const Physics& physics, RowSet rows, StageFields& fields) {
   static_assert(kDim == 2, "the pass is written out for 2D");
   if (physics.levels.count() > 1) {
     fields.mixed.resize(fields.vol.size());
     fields.div_renormalised.resize(fields.vol.size());
   }
   with_pair_view(particles, neighbours, physics, [&](const auto& pairs) {
-    parallel_rows(rows, [&](std::size_t lo, std::size_t hi) {
+    parallel_rows(rows.count, [&](std::size_t lo, std::size_t hi) {
       if constexpr (std::is_same_v<std::decay_t<decltype(pairs)>, PairView<UniformSmoothing>>) {
-        uniform_renormalisation(particles, pairs, lo, hi, fields);
+        uniform_renormalisation(particles, pairs, rows, lo, hi, fields);
       } else {
-        level_renormalisation(particles, pairs, lo, hi, fields);
+        level_renormalisation(particles, pairs, rows, lo, hi, fields);
       }
     });
   });

@@ -44,10 +44,11 @@ void Damping::after_rates(StageContext& ctx) {
   for (std::size_t i = 0; i < n; ++i) nue[i] = x[i] > x_start_ ? extra_viscosity(x[i]) : 0.0;
   double* __restrict ax = f.du[0].data();
   double* __restrict ay = f.du[1].data();
-  const std::size_t rows = ctx.rows;
+  const RowSet rows = ctx.computed;
   with_pair_view(p, ctx.neighbours, ctx.physics, [&](const auto& pairs) {
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < rows; ++i) {
+    for (std::size_t r = 0; r < rows.count; ++r) {
+      const std::size_t i = rows[r];
       if (kind[i] != Kind::kFluid || x[i] < reach) continue;
       const double ui = u[i], vi = v[i];
       const double nui = nue[i];

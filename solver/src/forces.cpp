@@ -98,6 +98,7 @@ Forces::Forces(const Scene& scene, const Bodies& bodies, std::filesystem::path o
   const RefinementRegions regions = refinement_regions(scene, &bodies);
   for (std::size_t b = 0; b < nb; ++b) {
     surface_level_.push_back(surface_level(regions, bodies.geometry(b), scene.dx));
+    step_level_ = std::max(step_level_, surface_level_.back());
   }
   step_.assign(nb, {});
   impulse_.assign(nb, {});
@@ -171,6 +172,7 @@ BodyForce Forces::stage_force(const StageContext& ctx, std::size_t b) const {
 }
 
 void Forces::after_rates(StageContext& ctx) {
+  if (ctx.level >= 0 && ctx.level != step_level_) return;
   if (ctx.stage == 0) {
     step_start_ = ctx.t;
     for (auto& s : step_) s = {};
@@ -184,6 +186,7 @@ void Forces::after_rates(StageContext& ctx) {
 }
 
 void Forces::after_step(StageContext& ctx) {
+  if (ctx.level >= 0 && ctx.level != step_level_) return;
   const double dt = ctx.t - step_start_;
   if (dt <= 0) return;
   for (std::size_t b = 0; b < bodies_.count(); ++b) {

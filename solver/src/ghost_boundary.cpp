@@ -304,7 +304,7 @@ void GhostBoundary::before_rates(StageContext& ctx) {
 }
 
 void GhostBoundary::after_step(StageContext& ctx) {
-  if (!solid_) return;
+  if (!solid_ || !ctx.synchronised) return;
   inside_.clear();
   solid_->find_inside(ctx.particles, ctx.rows, inside_);
   Particles& p = ctx.particles;

@@ -15,8 +15,8 @@ namespace {
 template <bool kSeparateViscous, class Pairs>
 [[gnu::always_inline]] inline std::uint64_t rates_rows(const Particles& particles,
                                                        const Pairs& pairs, const Physics& physics,
-                                                       std::size_t lo, std::size_t hi,
-                                                       StageFields& fields) {
+                                                       const RowSet& rows, std::size_t lo,
+                                                       std::size_t hi, StageFields& fields) {
   static_assert(kDim == 2, "the pass is written out for 2D");
   const double* __restrict u = particles.u[0].data();
   const double* __restrict v = particles.u[1].data();
@@ -36,7 +36,8 @@ template <bool kSeparateViscous, class Pairs>
   const double fx = physics.body_force[0], fy = physics.body_force[1];
 
   std::uint64_t total = 0;
-  for (std::size_t i = lo; i < hi; ++i) {
+  for (std::size_t k = lo; k < hi; ++k) {
+    const std::size_t i = rows[k];
     if (kind[i] != Kind::kFluid) {
       fields.drho[i] = 0.0;
       fields.du[0][i] = 0.0;
@@ -84,48 +85,49 @@ template <bool kSeparateViscous, class Pairs>
 // The loops, multi-versioned (hot_loop.hpp), for each smoothing.
 using UniformPairs = PairView<UniformSmoothing>;
 SPH_HOT_LOOP std::uint64_t uniform_rates(const Particles& particles, const UniformPairs& pairs,
-                                         const Physics& physics, std::size_t lo, std::size_t hi,
-                                         StageFields& fields) {
-  return rates_rows<false>(particles, pairs, physics, lo, hi, fields);
+                                         const Physics& physics, const RowSet& rows, std::size_t lo,
+                                         std::size_t hi, StageFields& fields) {
+  return rates_rows<false>(particles, pairs, physics, rows, lo, hi, fields);
 }
 SPH_HOT_LOOP std::uint64_t uniform_rates_separate(const Particles& particles,
                                                   const UniformPairs& pairs, const Physics& physics,
-                                                  std::size_t lo, std::size_t hi,
-                                                  StageFields& fields) {
-  return rates_rows<true>(particles, pairs, physics, lo, hi, fields);
+                                                  const RowSet& rows, std::size_t lo,
+                                                  std::size_t hi, StageFields& fields) {
+  return rates_rows<true>(particles, pairs, physics, rows, lo, hi, fields);
 }
 using LevelPairs = PairView<LevelSmoothing>;
 SPH_HOT_LOOP std::uint64_t level_rates(const Particles& particles, const LevelPairs& pairs,
-                                       const Physics& physics, std::size_t lo, std::size_t hi,
-                                       StageFields& fields) {
-  return rates_rows<false>(particles, pairs, physics, lo, hi, fields);
+                                       const Physics& physics, const RowSet& rows, std::size_t lo,
+                                       std::size_t hi, StageFields& fields) {
+  return rates_rows<false>(particles, pairs, physics, rows, lo, hi, fields);
 }
 SPH_HOT_LOOP std::uint64_t level_rates_separate(const Particles& particles, const LevelPairs& pairs,
-                                                const Physics& physics, std::size_t lo,
-                                                std::size_t hi, StageFields& fields) {
-  return rates_rows<true>(particles, pairs, physics, lo, hi, fields);
+                                                const Physics& physics, const RowSet& rows,
+                                                std::size_t lo, std::size_t hi,
+                                                StageFields& fields) {
+  return rates_rows<true>(particles, pairs, physics, rows, lo, hi, fields);
 }
 
 template <class Pairs>
 std::uint64_t rows_of(const Particles& particles, const Pairs& pairs, const Physics& physics,
-                      std::size_t lo, std::size_t hi, StageFields& fields) {
+                      const RowSet& rows, std::size_t lo, std::size_t hi, StageFields& fields) {
   const bool separate = fields.separate_viscous_velocity;
   if constexpr (std::is_same_v<Pairs, UniformPairs>) {
-    return separate ? uniform_rates_separate(particles, pairs, physics, lo, hi, fields)
-                    : uniform_rates(particles, pairs, physics, lo, hi, fields);
+    return separate ? uniform_rates_separate(particles, pairs, physics, rows, lo, hi, fields)
+                    : uniform_rates(particles, pairs, physics, rows, lo, hi, fields);
   } else {
-    return separate ? level_rates_separate(particles, pairs, physics, lo, hi, fields)
-                    : level_rates(particles, pairs, physics, lo, hi, fields);
+    return separate ? level_rates_separate(particles, pairs, physics, rows, lo, hi, fields)
+                    : level_rates(particles, pairs, physics, rows, lo, hi, fields);
   }
 }
 
 }  // namespace
 
 std::uint64_t compute_rates(const Particles& particles, const NeighbourSearch& neighbours,
-                            const Physics& physics, std::size_t rows, StageFields& fields) {
+                            const Physics& physics, RowSet rows, StageFields& fields) {
   return with_pair_view(particles, neighbours, physics, [&](const auto& pairs) {
-    return parallel_rows(rows, [&](std::size_t lo, std::size_t hi) {
-      return rows_of(particles, pairs, physics, lo, hi, fields);
+    return parallel_rows(rows.count, [&](std::size_t lo, std::size_t hi) {
+      return rows_of(particles, pairs, physics, rows, lo, hi, fields);
     });
   });
 }

@@ -10,20 +10,22 @@
 namespace sph {
 
 NeighbourSearch::NeighbourSearch(const Vec& lo, const Vec& hi, const Periodicity& periodicity,
-                                 double support, double skin, int finest_level)
-    : lo_(lo),
-      periodicity_(periodicity),
-      support_(support),
-      skin_(skin),
-      radius_(support + skin),
-      finest_(finest_level) {
+                                 double support, double skin, int finest_level, bool skin_by_level)
+    : lo_(lo), periodicity_(periodicity), support_(support), finest_(finest_level) {
   if (finest_ < 0 || finest_ >= kLevels) {
     throw std::invalid_argument(fmt::format("refinement level {} is out of [0, 8]", finest_));
   }
+  for (int k = 0; k <= finest_; ++k) {
+    level_skin_[static_cast<std::size_t>(k)] =
+        skin_by_level ? skin * static_cast<double>(1 << (finest_ - k)) : skin;
+  }
+  skin_ = level_skin_[0];
+  radius_ = support + skin_;
   const auto support_of = [&](int k) { return support / static_cast<double>(1 << k); };
   for (int k = 0; k <= finest_; ++k) {
     for (int l = 0; l <= finest_; ++l) {
-      const double radius = 0.5 * (support_of(k) + support_of(l)) + skin;
+      const double radius =
+          0.5 * (support_of(k) + support_of(l)) + 0.5 * (skin_of_level(k) + skin_of_level(l));
       pair_radius2_[static_cast<std::size_t>(k * kLevels + l)] = radius * radius;
     }
   }
@@ -383,22 +385,25 @@ void NeighbourSearch::restore(const Particles& p,
 template <class OldIndex>
 bool NeighbourSearch::moved_half_the_skin(const Particles& p, OldIndex&& old_index) const {
   static_assert(kDim == 2);
-  const double limit2 = 0.25 * skin_ * skin_;
+  std::array<double, kLevels> limit2{};
+  for (int k = 0; k <= finest_; ++k)
+    limit2[static_cast<std::size_t>(k)] = 0.25 * skin_of_level(k) * skin_of_level(k);
+  const std::uint8_t* level = p.level.data();
   const double* x = p.r[0].data();
   const double* y = p.r[1].data();
   const double* x0 = built_at_[0].data();
   const double* y0 = built_at_[1].data();
   const std::size_t n = p.size();
-  double worst = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : worst)
+  int moved = 0;
+#pragma omp parallel for schedule(static) reduction(max : moved)
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t o = old_index(i);
     if (o == kAdded) continue;
     const double dx = periodicity_.delta(0, x[i] - x0[o]);
     const double dy = periodicity_.delta(1, y[i] - y0[o]);
-    worst = std::max(worst, dx * dx + dy * dy);
+    moved = std::max(moved, dx * dx + dy * dy >= limit2[level[i]] ? 1 : 0);
   }
-  return worst >= limit2;
+  return moved != 0;
 }
 
 bool NeighbourSearch::needs_rebuild(const Particles& p) const {

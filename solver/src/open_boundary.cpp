@@ -143,9 +143,10 @@ void OpenBoundary::after_rates(StageContext& ctx) {
   const Kind* kind = ctx.particles.kind.data();
   double* ax = ctx.fields.du[0].data();
   double* ay = ctx.fields.du[1].data();
-  const std::size_t rows = ctx.rows;
+  const RowSet rows = ctx.computed;
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < rows; ++i) {
+  for (std::size_t k = 0; k < rows.count; ++k) {
+    const std::size_t i = rows[k];
     if (kind[i] != Kind::kFluid) continue;
     ax[i] += a[0];
     ay[i] += a[1];
@@ -153,6 +154,7 @@ void OpenBoundary::after_rates(StageContext& ctx) {
 }
 
 void OpenBoundary::after_step(StageContext& ctx) {
+  if (!ctx.synchronised) return;
   Particles& p = ctx.particles;
   const std::size_t n = p.size();
   keep_.assign(n, 1);

@@ -31,11 +31,12 @@ struct ShiftTask {
   double* __restrict cr;
 };
 
-// Rows [lo, hi): δr_i (and with kCorrect the change of u, v and ρ that goes with it). Returns
+// Rows rows[lo .. hi): δr_i (and with kCorrect the change of u, v and ρ that goes with it). Returns
 // the largest |δr| / Δx applied.
 template <bool kCorrect, class Pairs>
 [[gnu::always_inline]] inline double shift_rows(const ShiftTask& task, const Pairs& pairs,
-                                                std::size_t lo, std::size_t hi) {
+                                                const RowSet& rows, std::size_t lo,
+                                                std::size_t hi) {
   static_assert(kDim == 2, "the pass is written out for 2D");
   const ShiftingParams& params = task.params;
   const Physics& physics = task.physics;
@@ -48,7 +49,8 @@ template <bool kCorrect, class Pairs>
   const int n = params.n;
   const bool volume_weight = params.weight == ShiftingWeight::kVolume;
   double largest = 0.0;
-  for (std::size_t i = lo; i < hi; ++i) {
+  for (std::size_t k = lo; k < hi; ++k) {
+    const std::size_t i = rows[k];
     if (task.kind[i] != Kind::kFluid || (task.flags[i] & flag::kFreeSurface)) continue;
     // Per particle: its own h and Δx (the level's), the PST's scale and the cap.
     const WendlandC2& own = pairs.kernel(i);
@@ -141,45 +143,48 @@ template <bool kCorrect, class Pairs>
 
 // The loops, multi-versioned (hot_loop.hpp), one pair for each smoothing.
 using UniformPairs = PairView<UniformSmoothing>;
-SPH_HOT_LOOP double uniform_shift(const ShiftTask& task, const UniformPairs& pairs, std::size_t lo,
-                                  std::size_t hi) {
-  return shift_rows<false>(task, pairs, lo, hi);
+SPH_HOT_LOOP double uniform_shift(const ShiftTask& task, const UniformPairs& pairs,
+                                  const RowSet& rows, std::size_t lo, std::size_t hi) {
+  return shift_rows<false>(task, pairs, rows, lo, hi);
 }
 SPH_HOT_LOOP double uniform_shift_corrected(const ShiftTask& task, const UniformPairs& pairs,
-                                            std::size_t lo, std::size_t hi) {
-  return shift_rows<true>(task, pairs, lo, hi);
+                                            const RowSet& rows, std::size_t lo, std::size_t hi) {
+  return shift_rows<true>(task, pairs, rows, lo, hi);
 }
 // The refined loops likewise: a run with levels spends most of its time in them too.
 using LevelPairs = PairView<LevelSmoothing>;
-SPH_HOT_LOOP double level_shift(const ShiftTask& task, const LevelPairs& pairs, std::size_t lo,
-                                std::size_t hi) {
-  return shift_rows<false>(task, pairs, lo, hi);
+SPH_HOT_LOOP double level_shift(const ShiftTask& task, const LevelPairs& pairs, const RowSet& rows,
+                                std::size_t lo, std::size_t hi) {
+  return shift_rows<false>(task, pairs, rows, lo, hi);
 }
 SPH_HOT_LOOP double level_shift_corrected(const ShiftTask& task, const LevelPairs& pairs,
-                                          std::size_t lo, std::size_t hi) {
-  return shift_rows<true>(task, pairs, lo, hi);
+                                          const RowSet& rows, std::size_t lo, std::size_t hi) {
+  return shift_rows<true>(task, pairs, rows, lo, hi);
 }
 
 template <class Pairs>
-double rows_of(const ShiftTask& task, const Pairs& pairs, std::size_t lo, std::size_t hi) {
+double rows_of(const ShiftTask& task, const Pairs& pairs, const RowSet& rows, std::size_t lo,
+               std::size_t hi) {
   const bool correct = task.params.correct;
   if constexpr (std::is_same_v<Pairs, UniformPairs>) {
-    return correct ? uniform_shift_corrected(task, pairs, lo, hi)
-                   : uniform_shift(task, pairs, lo, hi);
+    return correct ? uniform_shift_corrected(task, pairs, rows, lo, hi)
+                   : uniform_shift(task, pairs, rows, lo, hi);
   } else {
-    return correct ? level_shift_corrected(task, pairs, lo, hi) : level_shift(task, pairs, lo, hi);
+    return correct ? level_shift_corrected(task, pairs, rows, lo, hi)
+                   : level_shift(task, pairs, rows, lo, hi);
   }
 }
 
 }  // namespace
 
 double Shifting::apply(Particles& particles, const NeighbourSearch& neighbours,
-                       const Physics& physics, std::size_t rows, const StageFields& fields,
-                       double dt) {
-  for (auto& s : shift_) s.assign(rows, 0.0);
+                       const Physics& physics, RowSet rows, const StageFields& fields, double dt) {
+  // Indexed by row: a list's rows may lie anywhere among the particles.
+  const std::size_t span = rows.list ? particles.size() : rows.count;
+  for (auto& s : shift_) s.assign(span, 0.0);
   const bool correct = params_.correct;
   if (correct) {
-    for (auto& c : correction_) c.assign(rows, 0.0);
+    for (auto& c : correction_) c.assign(span, 0.0);
   }
   const double* __restrict rho = particles.rho.data();
   const double* __restrict m = particles.m.data();
@@ -208,8 +213,9 @@ double Shifting::apply(Particles& particles, const NeighbourSearch& neighbours,
                        correct ? correction_[1].data() : nullptr,
                        correct ? correction_[2].data() : nullptr};
   const double largest = with_pair_view(particles, neighbours, physics, [&](const auto& pairs) {
-    return parallel_rows_max(
-        rows, [&](std::size_t lo, std::size_t hi) { return rows_of(task, pairs, lo, hi); });
+    return parallel_rows_max(rows.count, [&](std::size_t lo, std::size_t hi) {
+      return rows_of(task, pairs, rows, lo, hi);
+    });
   });
 
   double* __restrict xw = particles.r[0].data();
@@ -217,7 +223,8 @@ double Shifting::apply(Particles& particles, const NeighbourSearch& neighbours,
   const double* __restrict sxo = shift_[0].data();
   const double* __restrict syo = shift_[1].data();
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < rows; ++i) {
+  for (std::size_t k = 0; k < rows.count; ++k) {
+    const std::size_t i = rows[k];
     xw[i] += sxo[i];
     yw[i] += syo[i];
   }
@@ -229,7 +236,8 @@ double Shifting::apply(Particles& particles, const NeighbourSearch& neighbours,
     const double* __restrict cvo = correction_[1].data();
     const double* __restrict cro = correction_[2].data();
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < rows; ++i) {
+    for (std::size_t k = 0; k < rows.count; ++k) {
+      const std::size_t i = rows[k];
       uw[i] += cuo[i];
       vw[i] += cvo[i];
       rw[i] += cro[i];

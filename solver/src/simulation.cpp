@@ -34,10 +34,14 @@ Physics physics_of(const Scene& s) {
   return p;
 }
 
+// The skin is neighbour_skin times dx for every level, or, multi-rate, times each level's own
+// spacing (the finest's, doubled per coarser level).
 NeighbourSearch neighbours_of(const Scene& s, const Physics& p) {
+  const bool by_level = s.input.scheme.multirate;
+  const double spacing = by_level ? s.dx / static_cast<double>(1 << s.finest_level) : s.dx;
   return NeighbourSearch(s.grid.min, s.grid.max,
                          Periodicity(s.domain.min, s.domain.max, s.periodic), p.kernel.support,
-                         s.input.scheme.neighbour_skin * s.dx, s.finest_level);
+                         s.input.scheme.neighbour_skin * spacing, s.finest_level, by_level);
 }
 
 // Times sit on a grid k * interval; k is kept as an integer so no drift accumulates.
@@ -62,6 +66,7 @@ Simulation::Simulation(Scene scene, RunOptions options)
     sp.correct = scene_.input.scheme.shifting_correction;
     shifting_.emplace(sp);
   }
+  multirate_ = scene_.input.scheme.multirate && physics_.levels.count() > 1;
   add_fluid_lattice(scene_, physics_, particles_);
   if (!options_.out_dir.empty()) {
     snapshots_ = std::make_unique<SnapshotWriter>(options_.out_dir / "snapshots");
@@ -170,11 +175,15 @@ void Simulation::ensure_neighbours(bool keep_order) {
   force_rebuild_ = false;
 }
 
-void Simulation::evaluate_rates(double t, int stage) {
+void Simulation::evaluate_rates(double t, int stage, RowSet renormalised, RowSet computed,
+                                int level) {
   const std::size_t n = particles_.size();
   fields_.resize(n);
   fields_.separate_viscous_velocity = false;
   StageContext ctx = context(t, stage);
+  ctx.computed = computed;
+  ctx.level = level;
+  ctx.synchronised = level < 0;
   {
     ScopedTimer timer(times_, "continuity");
     const double* rho = particles_.rho.data();
@@ -193,7 +202,7 @@ void Simulation::evaluate_rates(double t, int stage) {
   }
   {
     ScopedTimer timer(times_, "continuity");
-    compute_renormalisation(particles_, neighbours_, physics_, ctx.rows, fields_);
+    compute_renormalisation(particles_, neighbours_, physics_, renormalised, fields_);
   }
   for (auto& m : modules_) {
     ScopedTimer timer(times_, m->name());
@@ -201,7 +210,7 @@ void Simulation::evaluate_rates(double t, int stage) {
   }
   {
     ScopedTimer timer(times_, "momentum");
-    pairs_ += compute_rates(particles_, neighbours_, physics_, ctx.rows, fields_);
+    pairs_ += compute_rates(particles_, neighbours_, physics_, computed, fields_);
   }
   for (auto& m : modules_) {
     ScopedTimer timer(times_, m->name());
@@ -264,6 +273,10 @@ bool Simulation::finished() const {
 }
 
 void Simulation::step() {
+  if (multirate_) {
+    step_multirate();
+    return;
+  }
   ensure_neighbours();
   const std::size_t n_rows = rows();
   {
@@ -274,7 +287,7 @@ void Simulation::step() {
   double dt = 0.0;
   for (int s = 0; s < RungeKutta4::kStages; ++s) {
     if (s > 0) ensure_neighbours();
-    evaluate_rates(t_ + RungeKutta4::stage_offset(s) * dt, s);
+    evaluate_rates(t_ + RungeKutta4::stage_offset(s) * dt, s, n_rows, n_rows, -1);
     if (s == 0) dt = choose_dt();
     ScopedTimer timer(times_, "integration");
     rk4_.advance(s, dt, particles_, fields_);
@@ -293,16 +306,25 @@ void Simulation::step() {
     ScopedTimer timer(times_, "shifting");
     shifting_->apply(particles_, neighbours_, physics_, n_rows, fields_, dt);
   }
-  {
-    ScopedTimer timer(times_, "integration");
-    for (int d = 0; d < kDim; ++d) {
-      if (!neighbours_.periodicity().periodic(d)) continue;
-      auto& x = particles_.r[static_cast<std::size_t>(d)];
-      const Periodicity& per = neighbours_.periodicity();
+  wrap_periodic(n_rows);
+  after_step_synchronised();
+}
+
+void Simulation::wrap_periodic(RowSet rows) {
+  ScopedTimer timer(times_, "integration");
+  for (int d = 0; d < kDim; ++d) {
+    if (!neighbours_.periodicity().periodic(d)) continue;
+    auto& x = particles_.r[static_cast<std::size_t>(d)];
+    const Periodicity& per = neighbours_.periodicity();
 #pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < n_rows; ++i) x[i] = per.wrap(d, x[i]);
+    for (std::size_t k = 0; k < rows.count; ++k) {
+      const std::size_t i = rows[k];
+      x[i] = per.wrap(d, x[i]);
     }
   }
+}
+
+void Simulation::after_step_synchronised() {
   if (!modules_.empty()) {
     const std::size_t before = particles_.size();
     const std::int64_t next_id = particles_.next_id;
@@ -609,6 +631,11 @@ nlohmann::json Simulation::summary() const {
                                ? nlohmann::json(last_limits_.acceleration)
                                : nlohmann::json()}}}}},
   };
+  // Multi-rate: dt is the coarsest level's step (its limits those of the level that set it,
+  // scaled to it); level k steps at dt / 2^k.
+  j["dt"]["multirate"] = multirate_;
+  if (multirate_)
+    j["dt"]["finest_last"] = last_dt_ / static_cast<double>(1 << physics_.levels.finest());
   if (last_diagnostics_) j["diagnostics"] = to_json(*last_diagnostics_);
   if (!last_errors_.empty()) j["errors"] = last_errors_;
   for (const auto& m : modules_) m->add_to_summary(j);
@@ -644,6 +671,8 @@ CheckpointData Simulation::checkpoint() const {
           std::vector<std::int64_t>(neighbours_.indices().begin(), neighbours_.indices().end()));
   }
   a.put("neighbour_builds", static_cast<std::int64_t>(neighbours_.builds()));
+  a.put("neighbour_skin_by_level", static_cast<std::int64_t>(multirate_ ? 1 : 0));
+  a.put("neighbour_skin", neighbours_.skin());
   a.put("neighbour_updates", static_cast<std::int64_t>(neighbours_.updates()));
   std::vector<double> seconds;
   std::string names;
@@ -743,7 +772,13 @@ void Simulation::restore(const CheckpointData& data) {
     if (it != data.modules.end()) m->load(it->second);
   }
   force_rebuild_ = true;
-  if (a.has("neighbours_x")) {
+  // A restart may switch the multi-rate stepping or change the skin (sph-run): the list is then
+  // built anew.
+  const bool same_skins =
+      (a.has("neighbour_skin_by_level") && a.integer("neighbour_skin_by_level") != 0) ==
+          multirate_ &&
+      (!a.has("neighbour_skin") || a.scalar("neighbour_skin") == neighbours_.skin());
+  if (a.has("neighbours_x") && same_skins) {
     // The list itself, not a build from its reference positions: after updates the rows' order
     // is not a build's, and the sums in the pair loops follow it.
     const auto as_u32 = [](const std::vector<std::int64_t>& v) {

@@ -31,9 +31,10 @@ WallRepulsion::WallRepulsion(const Scene& scene) : r0_(kReach * scene.dx) {
 void WallRepulsion::after_rates(StageContext& ctx) {
   const Particles& p = ctx.particles;
   StageFields& f = ctx.fields;
-  const std::size_t rows = ctx.rows;
+  const RowSet rows = ctx.computed;
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < rows; ++i) {
+  for (std::size_t k = 0; k < rows.count; ++k) {
+    const std::size_t i = rows[k];
     if (p.kind[i] != Kind::kFluid) continue;
     const double r0 = r0_ / static_cast<double>(1 << p.level[i]);
     for (std::size_t d = 0; d < kDim; ++d) {

@@ -25,7 +25,7 @@ sph_add_test(ghost_boundary_tests LABELS unit
   LIBS sph_solver)
 
 sph_add_test(refinement_physics_tests LABELS physics
-  SOURCES refinement_vortex_test.cpp
+  SOURCES refinement_vortex_test.cpp multirate_test.cpp
   LIBS sph_solver)
 
 sph_add_test(wall_slip_tests LABELS physics

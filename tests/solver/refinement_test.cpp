@@ -163,6 +163,9 @@ TEST(Refinement, SplittingAndMergingConserveMassAndMomentum) {
   // is not), so what is left of a momentum drift would come from splitting and merging.
   nlohmann::json c = vortex_patch_case(0.04, 1.0);
   c["scheme"]["tic"] = false;
+  // One Δt for all levels: multi-rate steps evaluate a pair across an interface at two times
+  // (multirate_test.cpp measures what that costs).
+  c["scheme"]["multirate"] = false;
   Simulation sim = make(c);
   const double m0 = mass(sim.particles());
   // (Not zero: the initial lattice's children take the vortex's own velocity at their sites.)
@@ -239,7 +242,8 @@ TEST(Refinement, AFamilyThatPartsStillLeavesTheFineLevel) {
   c["initial"]["velocity"] = {0.0, 0.0};
   c["refinement"] = {{{"level", 1}, {"circle", {{"centre", {2.0, 1.0}}, {"radius", 0.4}}}}};
   c["scheme"]["shifting"] = false;
-  c["scheme"]["tic"] = false;  // every pair force antisymmetric
+  c["scheme"]["tic"] = false;        // every pair force antisymmetric
+  c["scheme"]["multirate"] = false;  // at one time (see above)
   Simulation sim = make(c);
   const std::size_t families = refinement_of(sim).passive_count();
   ASSERT_GT(families, 30u);
@@ -444,10 +448,10 @@ TEST(Refinement, TheDivergenceAtALevelInterfaceIsExactForALinearField) {
   EXPECT_GT(plain_worst, 0.1);  // the defect the renormalisation removes
 }
 
-// The list by level against brute force: each pair within (s_k + s_l)/2 + skin of the positions
-// it was built from, no other, no row with a duplicate.
+// The list by level against brute force: each pair within (s_k + s_l)/2 + (skin_k + skin_l)/2 of
+// the positions it was built from, no other, no row with a duplicate.
 void expect_pairs_by_level(const NeighbourSearch& search, const Particles& p,
-                           const Periodicity& per, double support, double skin) {
+                           const Periodicity& per, double support) {
   const std::size_t n = p.size();
   const auto& at = search.built_positions();
   std::size_t expected = 0;
@@ -459,7 +463,8 @@ void expect_pairs_by_level(const NeighbourSearch& search, const Particles& p,
       const double dx = per.delta(0, at[0][j] - at[0][i]);
       const double dy = per.delta(1, at[1][j] - at[1][i]);
       const double radius =
-          0.5 * (support / (1 << p.level[i]) + support / (1 << p.level[j])) + skin;
+          0.5 * (support / (1 << p.level[i]) + support / (1 << p.level[j])) +
+          0.5 * (search.skin_of_level(p.level[i]) + search.skin_of_level(p.level[j]));
       const bool within = dx * dx + dy * dy < radius * radius;
       expected += within;
       EXPECT_EQ(row.count(static_cast<std::uint32_t>(j)) == 1, within) << i << " " << j;
@@ -483,7 +488,7 @@ TEST(Refinement, TheNeighbourListByLevelHoldsEveryPairWithinItsSupport) {
     p.level[i] = static_cast<std::uint8_t>(k % 3);
   }
   search.build(p, p.size());
-  expect_pairs_by_level(search, p, per, support, skin);
+  expect_pairs_by_level(search, p, per, support);
   // Remove every fifth particle, add 100 of random levels.
   std::vector<std::uint8_t> keep(p.size(), 1);
   for (std::size_t i = 0; i < keep.size(); i += 5) keep[i] = 0;
@@ -498,7 +503,7 @@ TEST(Refinement, TheNeighbourListByLevelHoldsEveryPairWithinItsSupport) {
     old_index.push_back(NeighbourSearch::kAdded);
   }
   search.update(p, old_index, p.size());
-  expect_pairs_by_level(search, p, per, support, skin);
+  expect_pairs_by_level(search, p, per, support);
 }
 
 TEST(Refinement, TheNeighbourListByLevelHoldsForLevelsInPatches) {
@@ -507,32 +512,48 @@ TEST(Refinement, TheNeighbourListByLevelHoldsForLevelsInPatches) {
   // level occupies; the list must not notice.
   const double support = 0.2, skin = 0.02;
   const Vec lo(0, 0), hi(2, 2);
-  for (const std::array<bool, kDim> periodic : {std::array{true, false}, std::array{true, true}}) {
-    const Periodicity per(lo, hi, periodic);
-    NeighbourSearch search(lo, hi, per, support, skin, 3);
-    std::mt19937 rng(11);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    Particles p;
-    const auto add = [&](double x0, double y0, double w, double h, int level, int count) {
-      for (int k = 0; k < count; ++k) {
-        const Vec r(per.wrap(0, x0 + w * u(rng)), per.wrap(1, y0 + h * u(rng)));
-        const std::size_t i = p.add(r, Vec::Zero(), 1.0, 1.0, Kind::kFluid);
-        p.level[i] = static_cast<std::uint8_t>(level);
+  // Multi-rate runs give each level its own skin (twice the next finer one's).
+  for (const bool by_level : {false, true}) {
+    for (const std::array<bool, kDim> periodic :
+         {std::array{true, false}, std::array{true, true}}) {
+      const Periodicity per(lo, hi, periodic);
+      NeighbourSearch search(lo, hi, per, support, skin, 3, by_level);
+      if (by_level) {
+        EXPECT_DOUBLE_EQ(search.skin_of_level(3), skin);
+        EXPECT_DOUBLE_EQ(search.skin_of_level(0), 8.0 * skin);
       }
-    };
-    add(0.0, 0.0, 2.0, 2.0, 0, 300);
-    add(0.8, 0.7, 0.4, 0.5, 2, 300);
-    add(1.92, 0.2, 0.16, 1.6, 3, 400);  // x in [1.92, 2) and [0, 0.08)
-    search.build(p, p.size());
-    expect_pairs_by_level(search, p, per, support, skin);
-    // Point queries reach every particle of each level within its reach, across the edge too.
-    for (const Vec& x : {Vec(1.99, 1.0), Vec(0.01, 0.3), Vec(1.0, 0.9)}) {
-      std::set<std::uint32_t> seen;
-      search.for_each_candidate(x, [&](std::uint32_t j) { seen.insert(j); });
-      for (std::uint32_t j = 0; j < p.size(); ++j) {
-        const double dx = per.delta(0, p.r[0][j] - x[0]), dy = per.delta(1, p.r[1][j] - x[1]);
-        if (dx * dx + dy * dy < search.radius() * search.radius()) {
-          EXPECT_EQ(seen.count(j), 1u) << j;
+      std::mt19937 rng(11);
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      Particles p;
+      const auto add = [&](double x0, double y0, double w, double h, int level, int count) {
+        for (int k = 0; k < count; ++k) {
+          const Vec r(per.wrap(0, x0 + w * u(rng)), per.wrap(1, y0 + h * u(rng)));
+          const std::size_t i = p.add(r, Vec::Zero(), 1.0, 1.0, Kind::kFluid);
+          p.level[i] = static_cast<std::uint8_t>(level);
+        }
+      };
+      add(0.0, 0.0, 2.0, 2.0, 0, 300);
+      add(0.8, 0.7, 0.4, 0.5, 2, 300);
+      add(1.92, 0.2, 0.16, 1.6, 3, 400);  // x in [1.92, 2) and [0, 0.08)
+      search.build(p, p.size());
+      expect_pairs_by_level(search, p, per, support);
+      if (by_level) {
+        // Each particle may move half its own level's skin before the list must be built again.
+        Particles moved = p;
+        moved.r[1][0] += 2.0 * skin;  // level 0: a quarter of its skin
+        EXPECT_FALSE(search.needs_rebuild(moved));
+        moved.r[1][p.size() - 1] += 0.6 * skin;  // level 3: more than half of its
+        EXPECT_TRUE(search.needs_rebuild(moved));
+      }
+      // Point queries reach every particle of each level within its reach, across the edge too.
+      for (const Vec& x : {Vec(1.99, 1.0), Vec(0.01, 0.3), Vec(1.0, 0.9)}) {
+        std::set<std::uint32_t> seen;
+        search.for_each_candidate(x, [&](std::uint32_t j) { seen.insert(j); });
+        for (std::uint32_t j = 0; j < p.size(); ++j) {
+          const double dx = per.delta(0, p.r[0][j] - x[0]), dy = per.delta(1, p.r[1][j] - x[1]);
+          if (dx * dx + dy * dy < search.radius() * search.radius()) {
+            EXPECT_EQ(seen.count(j), 1u) << j;
+          }
         }
       }
     }

@@ -33,6 +33,10 @@ TEST(RefinementVortex, ARefinedPatchLiesBetweenTheUniformCoarseAndFineRuns) {
   for (const nlohmann::json& patch : patches) {
     nlohmann::json c = test::taylor_green_case(0.04, 1.0, nu);
     c["refinement"] = patch;
+    // The interface at one Δt for all levels. Multi-rate, the coarse level steps at its own CFL
+    // limit, not the finest's, and the circle's error is 4.70 % against the coarse run's 4.69 %
+    // (4.56 % at half the CFL number; multirate_test.cpp compares the two steppings).
+    c["scheme"]["multirate"] = false;
     const double refined = velocity_l2(c);
     EXPECT_LT(refined, coarse) << patch.dump();
     EXPECT_GT(refined, fine) << patch.dump();

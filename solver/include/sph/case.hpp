@@ -82,8 +82,9 @@ struct SchemeSpec {
   bool shifting_volume = false;      // PST weight V_j/2 instead of the paper's m_j/(ρ_i + ρ_j)
   bool shifting_correction = false;  // Taylor-correct u and ρ of a shifted particle
   ViscousOperator viscous = ViscousOperator::kMonaghanGingold;
-  double neighbour_skin = 0.25;  // Verlet skin of the neighbour list, in units of dx
+  double neighbour_skin = 0.25;  // Verlet skin, in dx (multi-rate: in each level's own dx)
   bool wall_repulsion = true;    // the walls' short-range repulsion (wall_repulsion.hpp)
+  bool multirate = true;         // refined runs: level k steps at Δt_0 / 2^k (simulation.hpp)
   bool operator==(const SchemeSpec&) const = default;
 };
 

@@ -14,6 +14,7 @@
 // with continuity_pair() below, so that a stage visits each pair twice rather than three times.
 #pragma once
 
+#include "sph/hot_loop.hpp"
 #include "sph/neighbour_search.hpp"
 #include "sph/particles.hpp"
 #include "sph/physics.hpp"
@@ -32,10 +33,10 @@ inline double diffusion_pair(double rho_i, double rho_j, double gxi, double gyi,
   return -psi * f;
 }
 
-// First pass over rows [0, rows): fills bxx.., lxx.., lambda, grad_rho and grad_sum (and in a
-// refined run mixed and div_renormalised). Needs
-// fields.vol. Rows whose kind is not fluid are computed too (buffers need them).
+// First pass over rows [0, rows) (or the listed rows, hot_loop.hpp): fills bxx.., lxx.., lambda,
+// grad_rho and grad_sum (and in a refined run mixed and div_renormalised). Needs fields.vol. Rows
+// whose kind is not fluid are computed too (buffers need them).
 void compute_renormalisation(const Particles& particles, const NeighbourSearch& neighbours,
-                             const Physics& physics, std::size_t rows, StageFields& fields);
+                             const Physics& physics, RowSet rows, StageFields& fields);
 
 }  // namespace sph

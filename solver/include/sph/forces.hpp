@@ -90,6 +90,9 @@ class Forces final : public Module {
   double rho0_, u_ref_, l_ref_;
   double dx_;
   std::vector<int> surface_level_;  // per body: the refinement level its surface lies in
+  // Multi-rate: the level whose steps the forces are integrated over (the finest surface level;
+  // a body on a coarser level sees its neighbours between their own steps).
+  int step_level_ = 0;
   std::filesystem::path out_dir_;
   std::unique_ptr<CsvFile> csv_, surface_csv_;
   std::optional<double> resume_time_, surface_resume_time_;

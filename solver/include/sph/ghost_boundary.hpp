@@ -145,7 +145,7 @@ class GhostBoundary final : public Module {
   // How far from r_I the ghost's fit reads the fluid: its level's support, plus the skin that
   // keeps the list valid until the next rebuild.
   static double fit_reach(const StageContext& ctx, const GhostPoint& g) {
-    return ctx.physics.levels.of_level(g.level).support + ctx.neighbours.skin();
+    return ctx.physics.levels.of_level(g.level).support + ctx.neighbours.skin_of_level(g.level);
   }
 
   std::vector<GhostPoint> ghosts_;

@@ -18,6 +18,18 @@
 
 namespace sph {
 
+// The rows a pass computes: [0, count), or, with a list, list[0 .. count). Multi-rate steps
+// (simulation.hpp) compute one level's rows and the rows around them; every other pass runs
+// over a range, which a size converts to.
+struct RowSet {
+  std::size_t count = 0;
+  const std::uint32_t* list = nullptr;
+
+  RowSet(std::size_t n) : count(n) {}  // NOLINT: a size is the range [0, n)
+  RowSet(const std::uint32_t* rows, std::size_t n) : count(n), list(rows) {}
+  std::size_t operator[](std::size_t k) const { return list ? list[k] : k; }
+};
+
 // This thread's share [lo, hi) of [0, n), as `omp parallel for schedule(static)` would split it.
 inline void thread_rows(std::size_t n, std::size_t& lo, std::size_t& hi) {
   const auto nt = static_cast<std::size_t>(omp_get_num_threads());

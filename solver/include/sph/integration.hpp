@@ -23,15 +23,21 @@ class RungeKutta4 {
 
   // Saves y_n of the fluid particles among [0, rows).
   void begin(const Particles& p, std::size_t rows);
+  // Saves y_n of the listed rows only (one level of a multi-rate step): advance() then moves
+  // those rows alone.
+  void begin(const Particles& p, std::span<const std::uint32_t> rows);
   // After the rates of stage s (0-based) are in `fields`: adds them to the sum and moves the
   // particles to the state of stage s + 1, or, after the last stage, to y_{n+1}.
   void advance(int stage, double dt, Particles& p, const StageFields& fields);
   // Follows a reordering of the particles (Particles::permute with the same order) made between
-  // two stages.
+  // two stages (of a step begun on a range).
   void permute(std::span<const std::uint32_t> order);
 
  private:
+  void advance_listed(int stage, double dt, Particles& p, const StageFields& fields);
+
   std::size_t rows_ = 0;
+  std::vector<std::uint32_t> list_;  // begun on a list: its rows, in the order of the arrays
   std::array<std::vector<double>, kDim> r0_, u0_, dr_, du_;
   std::vector<double> rho0_, drho_;
 };

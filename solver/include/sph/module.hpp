@@ -6,6 +6,8 @@
 //               -> after_rates -> [Runge–Kutta update]
 //   per step:   max_time_step (after the first stage's rates, with the scheme's own limits),
 //               after_step (after shifting; may add or remove particles)
+//   multi-rate: the stages and after_step above come per level step, with ctx.level set; the
+//               particle set changes only at the synchronised after_step that ends the step
 //   per sample: add_to_sample, add_diagnostics; at the end: add_to_summary
 //
 // Hooks are called once per stage or step, never per particle.
@@ -19,6 +21,7 @@
 #include <vector>
 
 #include "sph/archive.hpp"
+#include "sph/hot_loop.hpp"
 #include "sph/neighbour_search.hpp"
 #include "sph/observer.hpp"
 #include "sph/particles.hpp"
@@ -37,6 +40,13 @@ struct StageContext {
   double t;          // time of this stage
   int stage;         // 0 .. 3
   std::size_t rows;  // the particles the passes compute: [0, rows); ghosts follow
+  // A multi-rate step (simulation.hpp) computes one level's rates at a time: `computed` lists
+  // the rows whose rates this stage computed (a module adding to du adds to those alone) and
+  // `level` is their level; -1: every row, at one step. `synchronised`: every level is at t
+  // (after_step may then change the particle set).
+  RowSet computed = RowSet(rows);
+  int level = -1;
+  bool synchronised = true;
 };
 
 // A field a module adds to snapshots, one value per particle.

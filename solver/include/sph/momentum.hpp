@@ -10,6 +10,7 @@
 
 #include <cstdint>
 
+#include "sph/hot_loop.hpp"
 #include "sph/neighbour_search.hpp"
 #include "sph/particles.hpp"
 #include "sph/physics.hpp"
@@ -22,9 +23,9 @@ inline double tic_sign(bool tic, double p_i, std::uint8_t flags_i) {
   return (!tic || p_i >= 0.0 || (flags_i & flag::kSurfaceRegion)) ? 1.0 : -1.0;
 }
 
-// Second pass over the fluid particles among rows [0, rows): fills drho, du and pairs. Needs
-// p, vol, grad_rho and u_viscous. Returns the number of pairs within the support.
+// Second pass over the fluid particles among rows [0, rows) (or the listed rows): fills drho, du
+// and pairs. Needs p, vol, grad_rho and u_viscous. Returns the number of pairs within the support.
 std::uint64_t compute_rates(const Particles& particles, const NeighbourSearch& neighbours,
-                            const Physics& physics, std::size_t rows, StageFields& fields);
+                            const Physics& physics, RowSet rows, StageFields& fields);
 
 }  // namespace sph

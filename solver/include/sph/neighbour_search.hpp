@@ -21,6 +21,11 @@
 // counts span only the cells its level occupies, and the rows are filled in chunks that
 // threads take as they come free (a row at a level interface costs more).
 //
+// With `skin_by_level` (multi-rate steps, simulation.hpp) the skin is that of the finest level
+// and doubles with each coarser one, as the steps do: level k's particles then move about as
+// many of their own steps before they call for a build, and a pair (k, l) is listed within
+// (s_k + s_l)/2 + (skin_k + skin_l)/2, which holds while each has moved less than half its own.
+//
 // A change of the particle set (open boundaries, later splitting and merging) is followed by
 // update() instead of a build: the kept particles keep their rows and reference positions, an
 // added particle takes its present position as its reference, and the list is then the one a
@@ -45,7 +50,7 @@ class NeighbourSearch {
   // edge cells. Along a periodic axis the box must hold at least five cells of every grid.
   // `support`: the coarsest level's kernel support; `finest_level` > 0 lists pairs by level.
   NeighbourSearch(const Vec& lo, const Vec& hi, const Periodicity& periodicity, double support,
-                  double skin, int finest_level = 0);
+                  double skin, int finest_level = 0, bool skin_by_level = false);
 
   // The order that sorts the particles [begin, end) by cell (row-major; with levels, the
   // Morton order of the finest cells), as absolute indices; the particles outside the range
@@ -86,7 +91,8 @@ class NeighbourSearch {
   // Changes with every build and update: whoever keeps indices into the particles checks it.
   std::size_t generation() const { return builds_ + updates_; }
   double support() const { return support_; }
-  double skin() const { return skin_; }
+  double skin() const { return skin_; }  // of the coarsest level
+  double skin_of_level(int k) const { return level_skin_[static_cast<std::size_t>(k)]; }
   double radius() const { return radius_; }
   // The list radius of a pair of levels k and l: (s_k + s_l)/2 + skin.
   double pair_radius(int k, int l) const {
@@ -211,6 +217,7 @@ class NeighbourSearch {
   double radius_;
   int finest_ = 0;
   static constexpr int kLevels = 9;
+  std::array<double, kLevels> level_skin_{};              // by level
   std::array<double, kLevels * kLevels> pair_radius2_{};  // by levels (k, l)
   std::array<int, kLevels * kLevels> rings_{};            // of level l's grid for a level-k row
   const std::uint8_t* level_ = nullptr;                   // the particles' levels at a build

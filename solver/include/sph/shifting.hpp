@@ -18,6 +18,7 @@
 #include <array>
 #include <vector>
 
+#include "sph/hot_loop.hpp"
 #include "sph/neighbour_search.hpp"
 #include "sph/particles.hpp"
 #include "sph/physics.hpp"
@@ -46,11 +47,11 @@ class Shifting {
  public:
   explicit Shifting(ShiftingParams params) : params_(params) {}
 
-  // Computes δr for the fluid particles among rows [0, rows) after a step of length dt and
-  // moves them. Uses the flags and the free-surface normals in `fields`. Returns the largest
-  // |δr| / Δx applied.
+  // Computes δr for the fluid particles among rows [0, rows) (or the listed rows) after a step of
+  // length dt and moves them. Uses the flags and the free-surface normals in `fields`. Returns the
+  // largest |δr| / Δx applied.
   double apply(Particles& particles, const NeighbourSearch& neighbours, const Physics& physics,
-               std::size_t rows, const StageFields& fields, double dt);
+               RowSet rows, const StageFields& fields, double dt);
 
   const ShiftingParams& params() const { return params_; }
 

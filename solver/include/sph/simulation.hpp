@@ -9,6 +9,16 @@
 //                Δt is chosen after the first stage's rates
 //   shifting     PST on the new positions
 //   modules.after_step, then the blow-up check
+//
+// A multi-rate step (scheme.multirate, refined runs; multirate_step.cpp) is one step Δt_0 of the
+// coarsest level, in which level k takes 2^k RK4 steps of Δt_0 / 2^k, coarse first (Berger and
+// Oliger 1984): a level steps with the finer levels predicted from the start of its step by
+// their last rates (held, they would lag by u Δt: a quarter of the spacing at the APR cylinder's
+// interfaces) and the coarser ones interpolated in time between the ends of theirs; its stages
+// compute the rates of
+// its own rows, the renormalisation of the rows around them, and shift its rows at the end.
+// Every level's first stage is the one pass over all rows at the step's start; the particle set
+// changes only when all levels meet again.
 #pragma once
 
 #include <array>
@@ -97,7 +107,43 @@ class Simulation {
   std::size_t rows() const;
 
  private:
-  void evaluate_rates(double t, int stage);
+  // One stage: the renormalisation of `renormalised`, the rates of `computed` (of one level, or
+  // -1: all), with the modules' stage hooks.
+  void evaluate_rates(double t, int stage, RowSet renormalised, RowSet computed, int level);
+  // Wraps the listed rows' positions into a periodic domain.
+  void wrap_periodic(RowSet rows);
+  // The modules' after_step with every level at t_ (may change the particle set), the neighbour
+  // list following, and the blow-up check.
+  void after_step_synchronised();
+
+  // Multi-rate stepping (multirate_step.cpp).
+  struct LevelStep {
+    std::vector<std::uint32_t> rows;    // this level's rows
+    std::vector<std::uint32_t> around;  // them and their neighbours among the rows (ascending)
+    std::uint64_t around_generation = ~std::uint64_t{0};  // the list `around` was found in
+    double t0 = 0.0, dt = 0.0;                            // this level's current step
+    // The rows' state at t0 and t0 + dt, which finer levels interpolate between.
+    std::array<std::vector<double>, kDim> r0, u0, r1, u1;
+    std::vector<double> rho0, rho1;
+    RungeKutta4 rk4;
+    // The rows of the finer levels and their state at t0, from which they are predicted while
+    // this level steps.
+    std::vector<std::uint32_t> finer;
+    std::array<std::vector<double>, kDim> r_finer, u_finer;
+    std::vector<double> rho_finer;
+  };
+  void step_multirate();
+  // Level k's step [t, t + dt], then, recursively, the two steps of level k + 1 within it.
+  void advance_level(int k, double t, double dt, bool first_rates_ready);
+  // Places the rows of the levels coarser than k at time t, between the ends of their steps.
+  void interpolate_coarser(int k, double t);
+  // Places the rows of the levels finer than k at time t, ahead of the start of level k's step
+  // by their last rates.
+  void predict_finer(int k, double t);
+  void sort_rows_by_level(std::size_t n_rows);
+  // Level k's `around`, unless found in the present neighbour list already.
+  void find_rows_around(int k, std::size_t n_rows);
+  double choose_multirate_dt(std::size_t n_rows);
   // Rebuilds the neighbour list if some particle moved more than half the skin. Unless
   // `keep_order`, the particles (and the Runge–Kutta state, mid-step) are first reordered by
   // cell so that neighbours sit close in memory.
@@ -130,6 +176,9 @@ class Simulation {
   NeighbourSearch neighbours_;
   RungeKutta4 rk4_;
   std::optional<Shifting> shifting_;
+  bool multirate_ = false;
+  std::vector<LevelStep> levels_;
+  std::vector<std::uint8_t> around_mark_;
   std::vector<std::unique_ptr<Module>> modules_;
   ModuleTimes times_;
 

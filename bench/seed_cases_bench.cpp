@@ -28,6 +28,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <regex>
@@ -213,14 +214,28 @@ std::pair<double, double> peak(const std::vector<double>& x, const std::vector<d
 }
 
 // The time the start-up's sound, sent out by the impulsive start at the body, takes to come back
-// from the nearest reflecting side (a lateral wall or the inlet; the outlet lets it out), in R/U.
+// from the nearest reflecting side (a lateral wall or the inlet without a sponge layer; the
+// outlet lets it out), in R/U; infinity when every such side is lined.
 double echo_time(const json& doc, double c0) {
   const auto& b = doc["bodies"][0];
   const double r = b["radius"].get<double>();
   const double x = b["centre"][0].get<double>(), y = b["centre"][1].get<double>();
-  const double nearest = std::min({doc["domain"]["max"][1].get<double>() - y,
-                                   y - doc["domain"]["min"][1].get<double>(),
-                                   x - doc["domain"]["min"][0].get<double>()}) -
+  std::vector<std::string> lined;
+  if (doc.contains("sponge")) {
+    if (doc["sponge"].contains("sides")) {
+      for (const auto& s : doc["sponge"]["sides"]) lined.push_back(s.get<std::string>());
+    } else {
+      lined = {"left", "bottom", "top"};  // the default: every wall and the inflow
+    }
+  }
+  const auto distance = [&](const char* side, double d) {
+    return std::find(lined.begin(), lined.end(), side) != lined.end()
+               ? std::numeric_limits<double>::infinity()
+               : d;
+  };
+  const double nearest = std::min({distance("top", doc["domain"]["max"][1].get<double>() - y),
+                                   distance("bottom", y - doc["domain"]["min"][1].get<double>()),
+                                   distance("left", x - doc["domain"]["min"][0].get<double>())}) -
                          r;
   const double u = doc["reference"]["velocity"].get<double>();
   return 2.0 * nearest / c0 * u / r;
@@ -265,11 +280,16 @@ void early_drag(const History& h, double radius, double t_echo, const fs::path& 
   };
   window(0.5, 4.9);
   window(1.0, std::min(t_echo, 4.9));
-  window(t_echo, 4.9);
-  summary.print(fmt::format(
-      "Impulsively started cylinder, Re = 9500: C_D against Koumoutsakos & Leonard 1995 at their "
-      "points (the start-up sound is back from the nearest wall or the inlet at t U/R = {:.3g})",
-      t_echo));
+  if (t_echo < 4.9) window(t_echo, 4.9);
+  summary.print(std::isfinite(t_echo)
+                    ? fmt::format("Impulsively started cylinder, Re = 9500: C_D against "
+                                  "Koumoutsakos & Leonard 1995 at their points (the start-up "
+                                  "sound is back from the nearest wall or the inlet at t U/R = "
+                                  "{:.3g})",
+                                  t_echo)
+                    : std::string("Impulsively started cylinder, Re = 9500: C_D against "
+                                  "Koumoutsakos & Leonard 1995 at their points (sponge layers "
+                                  "line the walls and the inlet)"));
   summary.write_csv(out / "cylinder_re9500_early_drag_summary.csv");
   const auto [t_ref_peak, ref_peak] = peak(tr, cd_ref, 2.5, 4.9);
   const auto [t_sph_peak, sph_peak] = peak(t_r, cd, 2.5, 4.9);

@@ -10,6 +10,7 @@ add_library(sph_solver
   src/continuity.cpp
   src/csv_file.cpp
   src/damping.cpp
+  src/sponge.cpp
   src/diagnostics.cpp
   src/forces.cpp
   src/free_surface.cpp

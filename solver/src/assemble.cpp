@@ -11,6 +11,7 @@
 #include "sph/probes.hpp"
 #include "sph/refinement.hpp"
 #include "sph/simulation.hpp"
+#include "sph/sponge.hpp"
 #include "sph/still_water.hpp"
 #include "sph/wall_repulsion.hpp"
 
@@ -45,6 +46,7 @@ Simulation assemble(const Scene& scene, RunOptions options) {
   }
   if (scene.open_channel) sim.add_module(std::make_unique<OpenBoundary>(scene));
   if (scene.input.damping) sim.add_module(std::make_unique<Damping>(scene));
+  if (scene.input.sponge) sim.add_module(std::make_unique<Sponge>(scene));
   if (scene.free_surface) sim.add_module(std::make_unique<FreeSurface>());
   if (scene.still_water) sim.add_module(std::make_unique<StillWaterErrors>(*scene.still_water));
   if (!scene.input.probes.empty()) sim.add_module(std::make_unique<Probes>(scene, out_dir));

@@ -475,6 +475,67 @@ std::vector<RefinementSpec> read_refinement(const nlohmann::json& v, const std::
   return regions;
 }
 
+// The sponge's sides: each a wall's or the open channel's inflow side; by default all of them.
+SpongeSpec read_sponge(JsonReader& r, const Case& c) {
+  SpongeSpec s;
+  s.width = r.number("width", 2.0 * c.reference.length);
+  r.require(s.width > 0, "width", "must be > 0");
+  s.strength = r.number("strength", 0.0);
+  r.require(s.strength >= 0, "strength", "must be >= 0 (0: the default 9 c0 / width)");
+  const auto has_wall = [&](const WallSpec& side) {
+    for (const auto& w : c.walls) {
+      if (w.axis == side.axis && w.high == side.high) return true;
+    }
+    return false;
+  };
+  const auto inflow_side = [&](const WallSpec& side) {
+    return c.inflow && side.axis == 0 && !side.high;
+  };
+  if (r.has("sides")) {
+    const nlohmann::json& v = r.value("sides");
+    const std::string path = r.path_of("sides");
+    if (!v.is_array() || v.empty()) throw CaseError(path, "must be a non-empty array of sides");
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      const std::string at = path + "/" + std::to_string(k);
+      const std::vector<std::string> names = {"left", "right", "bottom", "top"};
+      if (!v[k].is_string() || std::find(names.begin(), names.end(), v[k]) == names.end()) {
+        throw CaseError(at, "must be one of \"left\", \"right\", \"bottom\", \"top\"");
+      }
+      const std::string name = v[k];
+      WallSpec side;
+      side.axis = name == "left" || name == "right" ? 0 : 1;
+      side.high = name == "right" || name == "top";
+      if (!has_wall(side) && !inflow_side(side)) {
+        throw CaseError(at, c.outflow && side.axis == 0
+                                ? "is the outflow's side, which has the non-reflecting outlet "
+                                  "and the damping zone instead"
+                                : "has neither a wall nor the inflow: a sponge lines a closed or "
+                                  "an inflow side");
+      }
+      for (const auto& o : s.sides) {
+        if (o.axis == side.axis && o.high == side.high) throw CaseError(at, "is listed twice");
+      }
+      s.sides.push_back(side);
+    }
+  } else {
+    for (const auto& w : c.walls) s.sides.push_back(WallSpec{w.axis, w.high});
+    if (c.inflow) s.sides.push_back(WallSpec{0, false});
+    if (s.sides.empty()) {
+      throw CaseError(r.path(), "needs walls or an inflow to line (the domain has neither)");
+    }
+  }
+  for (const auto& side : s.sides) {
+    const auto a = static_cast<std::size_t>(side.axis);
+    r.require(2.0 * s.width < c.domain.max[a] - c.domain.min[a], "width",
+              "must be less than half the domain's extent across each lined side");
+  }
+  r.finish();
+  if (c.gravity.norm() > 0) {
+    throw CaseError(r.path(), "relaxes to a uniform state, which gravity's hydrostatic one is not");
+  }
+  return s;
+}
+
 }  // namespace
 
 Case Case::from_json(const nlohmann::json& j) {
@@ -523,6 +584,7 @@ Case Case::from_json(const nlohmann::json& j) {
     dz->finish();
     c.damping = s;
   }
+  if (auto sp = r.optional_object("sponge")) c.sponge = read_sponge(*sp, c);
   if (r.has("refinement")) {
     c.refinement = read_refinement(r.value("refinement"), r.path_of("refinement"), c);
   }

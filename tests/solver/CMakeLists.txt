@@ -45,7 +45,7 @@ sph_add_test(midline_motion_tests LABELS unit
   LIBS sph_solver)
 
 sph_add_test(open_channel_tests LABELS physics
-  SOURCES open_channel_test.cpp
+  SOURCES open_channel_test.cpp sponge_test.cpp
   LIBS sph_solver)
 
 # Two runs to t U/c = 9 on 2 threads: about 190 s alone, 650 s beside the rest of the suite.

@@ -107,6 +107,17 @@ const BadCase kBadCases[] = {
     {"output every zero", [](json& j) { j["output"]["every"] = 0; }, "/output/every"},
     {"missing output", [](json& j) { j.erase("output"); }, "/output"},
     {"Taylor-Green on a rectangle", [](json& j) { j["domain"]["max"][0] = 2.0; }, "/domain/max"},
+    {"sponge with nothing to line", [](json& j) { j["sponge"] = json::object(); }, "/sponge"},
+    {"sponge on a side without a wall",
+     [](json& j) {
+       j["sponge"] = {{"sides", {"top"}}};
+     },
+     "/sponge/sides/0"},
+    {"sponge of negative width",
+     [](json& j) {
+       j["sponge"] = {{"width", -1}};
+     },
+     "/sponge/width"},
     {"a key needing escapes", [](json& j) { j["scheme"]["a/b~c"] = 1; }, "/scheme/a~1b~0c"},
 };
 

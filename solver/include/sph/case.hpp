@@ -187,6 +187,14 @@ struct DampingSpec {
   double reynolds = 10.0;  // U L / ν reached at the outflow
   bool operator==(const DampingSpec&) const = default;
 };
+// Sponge layers along sides of the domain that absorb sound (sponge.hpp): each side a wall's or
+// the inflow's; `strength` the largest relaxation rate σ_max, 0: the default 9 c0 / width.
+struct SpongeSpec {
+  double width = 0.0;  // default 2 reference lengths
+  double strength = 0.0;
+  std::vector<WallSpec> sides;  // axis and side only
+  bool operator==(const SpongeSpec&) const = default;
+};
 
 // A refinement region (refinement.hpp): inside it the fluid is resolved at level `level`,
 // Δx_k = dx / 2^k. A box, a circle, or the band within `distance` of a body's surface with a wake
@@ -224,6 +232,7 @@ struct Case {
   std::optional<InflowSpec> inflow;
   std::optional<OutflowSpec> outflow;
   std::optional<DampingSpec> damping;
+  std::optional<SpongeSpec> sponge;
   std::vector<RefinementSpec> refinement;
   // The JSON the case was read from (overrides applied), kept for records and restarts.
   nlohmann::json source;

@@ -39,10 +39,10 @@ void check_restart_overrides(const std::vector<std::string>& sets) {
   for (const auto& s : sets) {
     const std::string key = s.substr(0, s.find('='));
     if (key != "end_time" && key.rfind("output.", 0) != 0 && key != "scheme.multirate" &&
-        key != "scheme.neighbour_skin") {
+        key != "scheme.neighbour_skin" && key != "scheme.neighbour_skin_by_level") {
       throw std::invalid_argument("--set " + key +
                                   ": a restart may change only end_time, output.*, "
-                                  "scheme.multirate and scheme.neighbour_skin");
+                                  "scheme.multirate and scheme.neighbour_skin(_by_level)");
     }
   }
 }

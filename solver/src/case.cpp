@@ -99,6 +99,7 @@ SchemeSpec read_scheme(JsonReader r) {
   s.multirate = r.boolean("multirate", s.multirate);
   s.neighbour_skin = r.number("neighbour_skin", s.neighbour_skin);
   r.require(s.neighbour_skin >= 0 && s.neighbour_skin <= 4, "neighbour_skin", "must be in [0, 4]");
+  s.neighbour_skin_by_level = r.boolean("neighbour_skin_by_level", s.neighbour_skin_by_level);
   s.shifting_scale = r.number("shifting_scale", s.shifting_scale);
   r.require(s.shifting_scale >= 0 && s.shifting_scale <= 10, "shifting_scale",
             "must be in [0, 10]");

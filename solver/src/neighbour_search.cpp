@@ -383,7 +383,7 @@ void NeighbourSearch::restore(const Particles& p,
 }
 
 template <class OldIndex>
-bool NeighbourSearch::moved_half_the_skin(const Particles& p, OldIndex&& old_index) const {
+unsigned NeighbourSearch::moved_half_the_skin(const Particles& p, OldIndex&& old_index) const {
   static_assert(kDim == 2);
   std::array<double, kLevels> limit2{};
   for (int k = 0; k <= finest_; ++k)
@@ -394,27 +394,31 @@ bool NeighbourSearch::moved_half_the_skin(const Particles& p, OldIndex&& old_ind
   const double* x0 = built_at_[0].data();
   const double* y0 = built_at_[1].data();
   const std::size_t n = p.size();
-  int moved = 0;
-#pragma omp parallel for schedule(static) reduction(max : moved)
+  unsigned moved = 0;
+#pragma omp parallel for schedule(static) reduction(| : moved)
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t o = old_index(i);
     if (o == kAdded) continue;
     const double dx = periodicity_.delta(0, x[i] - x0[o]);
     const double dy = periodicity_.delta(1, y[i] - y0[o]);
-    moved = std::max(moved, dx * dx + dy * dy >= limit2[level[i]] ? 1 : 0);
+    if (dx * dx + dy * dy >= limit2[level[i]]) moved |= 1u << level[i];
   }
-  return moved != 0;
+  return moved;
+}
+
+unsigned NeighbourSearch::levels_past_half_skin(const Particles& p) const {
+  if (builds_ == 0 || p.size() != built_size_) return ~0u;
+  return moved_half_the_skin(p, [](std::size_t i) { return static_cast<std::uint32_t>(i); });
 }
 
 bool NeighbourSearch::needs_rebuild(const Particles& p) const {
-  if (builds_ == 0 || p.size() != built_size_) return true;
-  return moved_half_the_skin(p, [](std::size_t i) { return static_cast<std::uint32_t>(i); });
+  return levels_past_half_skin(p) != 0;
 }
 
 bool NeighbourSearch::needs_rebuild(const Particles& p,
                                     std::span<const std::uint32_t> old_index) const {
   if (builds_ == 0) return true;
-  return moved_half_the_skin(p, [&](std::size_t i) { return old_index[i]; });
+  return moved_half_the_skin(p, [&](std::size_t i) { return old_index[i]; }) != 0;
 }
 
 }  // namespace sph

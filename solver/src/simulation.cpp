@@ -35,14 +35,16 @@ Physics physics_of(const Scene& s) {
 }
 
 // The skin is neighbour_skin times dx for every level, or, multi-rate with refinement, times each
-// level's own spacing (the finest's, doubled per coarser level). As multirate_ is decided in the
-// constructor: the checkpoint records which.
+// level's own spacing (the finest's, doubled per coarser level), or with neighbour_skin_by_level
+// false times the finest spacing for every level. As multirate_ is decided in the constructor:
+// the checkpoint records which.
 NeighbourSearch neighbours_of(const Scene& s, const Physics& p) {
-  const bool by_level = s.input.scheme.multirate && s.finest_level > 0;
-  const double spacing = by_level ? s.dx / static_cast<double>(1 << s.finest_level) : s.dx;
+  const bool multirate = s.input.scheme.multirate && s.finest_level > 0;
+  const double spacing = multirate ? s.dx / static_cast<double>(1 << s.finest_level) : s.dx;
   return NeighbourSearch(s.grid.min, s.grid.max,
                          Periodicity(s.domain.min, s.domain.max, s.periodic), p.kernel.support,
-                         s.input.scheme.neighbour_skin * spacing, s.finest_level, by_level);
+                         s.input.scheme.neighbour_skin * spacing, s.finest_level,
+                         multirate && s.input.scheme.neighbour_skin_by_level);
 }
 
 // Times sit on a grid k * interval; k is kept as an integer so no drift accumulates.
@@ -68,6 +70,7 @@ Simulation::Simulation(Scene scene, RunOptions options)
     shifting_.emplace(sp);
   }
   multirate_ = scene_.input.scheme.multirate && physics_.levels.count() > 1;
+  builds_called_by_level_.assign(static_cast<std::size_t>(scene_.finest_level) + 1, 0);
   add_fluid_lattice(scene_, physics_, particles_);
   if (!options_.out_dir.empty()) {
     snapshots_ = std::make_unique<SnapshotWriter>(options_.out_dir / "snapshots");
@@ -164,7 +167,13 @@ StageContext Simulation::context(double t, int stage) {
 
 void Simulation::ensure_neighbours(bool keep_order) {
   ScopedTimer timer(times_, "neighbours");
-  if (!force_rebuild_ && !neighbours_.needs_rebuild(particles_)) return;
+  if (!force_rebuild_) {
+    const unsigned moved = neighbours_.levels_past_half_skin(particles_);
+    if (moved == 0) return;
+    for (std::size_t k = 0; k < builds_called_by_level_.size(); ++k) {
+      if (moved >> k & 1u) ++builds_called_by_level_[k];
+    }
+  }
   const std::size_t n_rows = rows();
   if (!keep_order) {
     // Ghosts keep their block and order; the moving particles are sorted by cell.
@@ -639,6 +648,9 @@ nlohmann::json Simulation::summary() const {
       {"modules", modules},
       {"neighbour_builds", neighbours_.builds()},
       {"neighbour_updates", neighbours_.updates()},
+      // Of the builds since this process started, how many each level's motion called for
+      // (several levels may call for one); the others followed a change of the particle set.
+      {"neighbour_builds_called_by_level", builds_called_by_level_},
       {"dx", scene_.dx},
       {"h", physics_.kernel.h},
       {"c0", physics_.c0},
@@ -694,7 +706,7 @@ CheckpointData Simulation::checkpoint() const {
           std::vector<std::int64_t>(neighbours_.indices().begin(), neighbours_.indices().end()));
   }
   a.put("neighbour_builds", static_cast<std::int64_t>(neighbours_.builds()));
-  a.put("neighbour_skin_by_level", static_cast<std::int64_t>(multirate_ ? 1 : 0));
+  a.put("neighbour_skin_by_level", static_cast<std::int64_t>(skins_by_level() ? 1 : 0));
   a.put("neighbour_skin", neighbours_.skin());
   a.put("neighbour_updates", static_cast<std::int64_t>(neighbours_.updates()));
   std::vector<double> seconds;
@@ -805,7 +817,7 @@ void Simulation::restore(const CheckpointData& data) {
   // built anew.
   const bool same_skins =
       (a.has("neighbour_skin_by_level") && a.integer("neighbour_skin_by_level") != 0) ==
-          multirate_ &&
+          skins_by_level() &&
       (!a.has("neighbour_skin") || a.scalar("neighbour_skin") == neighbours_.skin());
   if (a.has("neighbours_x") && same_skins) {
     // The list itself, not a build from its reference positions: after updates the rows' order

@@ -162,6 +162,32 @@ TEST(MultiRate, ARefinedVortexKeepsTheSingleStepAccuracyForFewerPairs) {
             0.75 * static_cast<double>(single.pair_interactions()));
 }
 
+TEST(MultiRate, TheNeighbourSkinsDoublePerCoarserLevelOrAreTheFinestsEverywhere) {
+  nlohmann::json j = free_stream_case(0.05, 0.1, true);
+  j["scheme"]["neighbour_skin"] = 2.0;
+  const double finest = 2.0 * 0.05 / 4.0;  // 2 spacings of level 2
+  {
+    Simulation sim = make(j);
+    EXPECT_DOUBLE_EQ(sim.neighbours().skin_of_level(2), finest);
+    EXPECT_DOUBLE_EQ(sim.neighbours().skin_of_level(0), 4.0 * finest);
+    EXPECT_TRUE(sim.skins_by_level());
+  }
+  j["scheme"]["neighbour_skin_by_level"] = false;
+  Simulation sim = make(j);
+  for (int k = 0; k <= 2; ++k) EXPECT_DOUBLE_EQ(sim.neighbours().skin_of_level(k), finest) << k;
+  EXPECT_FALSE(sim.skins_by_level());
+  // The list still covers every pair within the support as the particles move: the run's
+  // summary counts the builds each level called for, level 0 (the fastest to reach its small
+  // skin here) among them.
+  RunControl control;
+  struct Quiet : Observer {
+  } quiet;
+  ASSERT_EQ(sim.run(quiet, control), RunOutcome::kFinished);
+  const auto called = sim.summary().at("neighbour_builds_called_by_level");
+  ASSERT_EQ(called.size(), 3u);
+  EXPECT_GT(called.at(0).get<int>(), 0);
+}
+
 TEST(MultiRate, ARestartContinuesBitIdentically) {
   const fs::path out = test::fresh_dir("restart_multirate");
   fs::create_directories(out);

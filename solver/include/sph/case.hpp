@@ -83,8 +83,11 @@ struct SchemeSpec {
   bool shifting_correction = false;  // Taylor-correct u and ρ of a shifted particle
   ViscousOperator viscous = ViscousOperator::kMonaghanGingold;
   double neighbour_skin = 0.25;  // Verlet skin, in dx (multi-rate: in each level's own dx)
-  bool wall_repulsion = true;    // the walls' short-range repulsion (wall_repulsion.hpp)
-  bool multirate = true;         // refined runs: level k steps at Δt_0 / 2^k (simulation.hpp)
+  // Multi-rate: the skin in each level's own spacing (true) or in the finest spacing for every
+  // level (false: shorter coarse lists, for runs whose builds the finest level calls for).
+  bool neighbour_skin_by_level = true;
+  bool wall_repulsion = true;  // the walls' short-range repulsion (wall_repulsion.hpp)
+  bool multirate = true;       // refined runs: level k steps at Δt_0 / 2^k (simulation.hpp)
   bool operator==(const SchemeSpec&) const = default;
 };
 

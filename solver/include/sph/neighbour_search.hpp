@@ -76,6 +76,9 @@ class NeighbourSearch {
                std::size_t builds, std::size_t updates);
   // True when the list no longer covers every pair within the support.
   bool needs_rebuild(const Particles& p) const;
+  // Which levels have a particle past half its skin (bit k: level k); every bit when there is no
+  // list for p yet. Zero exactly when needs_rebuild(p) is false.
+  unsigned levels_past_half_skin(const Particles& p) const;
   // The same for the kept particles of a changed set (old_index as update() takes it): then the
   // update would be followed by a rebuild at once, and the rebuild alone does.
   bool needs_rebuild(const Particles& p, std::span<const std::uint32_t> old_index) const;
@@ -155,10 +158,10 @@ class NeighbourSearch {
     const double inv_cell = std::max(g.inv_cell[0], g.inv_cell[1]);
     return std::max(1, static_cast<int>(std::ceil(reach * inv_cell - 1e-12)));
   }
-  // Whether a particle i moved half the skin from its reference position old_index(i) (kAdded:
-  // none, a particle added since).
+  // The levels (bit k: level k) with a particle i that moved half its skin from its reference
+  // position old_index(i) (kAdded: none, a particle added since).
   template <class OldIndex>
-  bool moved_half_the_skin(const Particles& p, OldIndex&& old_index) const;
+  unsigned moved_half_the_skin(const Particles& p, OldIndex&& old_index) const;
   void build_lists(const std::array<std::vector<double>, kDim>& r, std::size_t rows);
   // The counting sort of the particles by level and cell of positions r (cell_, the grids).
   void sort_into_cells(const std::array<std::vector<double>, kDim>& r);

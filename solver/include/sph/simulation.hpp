@@ -105,6 +105,8 @@ class Simulation {
   const Module* find_module(std::string_view name) const;
   // The particles the passes compute, [0, rows()); ghosts follow them.
   std::size_t rows() const;
+  // Whether the neighbour skins double per coarser level (neighbours_of()).
+  bool skins_by_level() const { return multirate_ && scene_.input.scheme.neighbour_skin_by_level; }
 
  private:
   // One stage: the renormalisation of `renormalised`, the rates of `computed` (of one level, or
@@ -197,6 +199,9 @@ class Simulation {
   std::size_t next_listed_snapshot_ = 0;  // into output.snapshot_times
   std::uint64_t pairs_ = 0;
   double particle_steps_ = 0.0;
+  // Since this process began: the builds each level's motion called for (several levels may
+  // call for one).
+  std::vector<std::int64_t> builds_called_by_level_;
   double wall_before_ = 0.0;  // wall time of earlier runs of this state (before a restart)
   double wall_this_ = 0.0;
   double initial_kinetic_energy_ = -1.0;

@@ -220,23 +220,19 @@ double echo_time(const json& doc, double c0) {
   const auto& b = doc["bodies"][0];
   const double r = b["radius"].get<double>();
   const double x = b["centre"][0].get<double>(), y = b["centre"][1].get<double>();
-  std::vector<std::string> lined;
-  if (doc.contains("sponge")) {
-    if (doc["sponge"].contains("sides")) {
-      for (const auto& s : doc["sponge"]["sides"]) lined.push_back(s.get<std::string>());
-    } else {
-      lined = {"left", "bottom", "top"};  // the default: every wall and the inflow
+  // The sides a sponge lines, as the solver reads them (its default included).
+  const sph::Case c = sph::Case::from_json(doc);
+  const auto distance = [&](int axis, bool high, double d) {
+    if (!c.sponge) return d;
+    for (const sph::WallSpec& s : c.sponge->sides) {
+      if (s.axis == axis && s.high == high) return std::numeric_limits<double>::infinity();
     }
-  }
-  const auto distance = [&](const char* side, double d) {
-    return std::find(lined.begin(), lined.end(), side) != lined.end()
-               ? std::numeric_limits<double>::infinity()
-               : d;
+    return d;
   };
-  const double nearest = std::min({distance("top", doc["domain"]["max"][1].get<double>() - y),
-                                   distance("bottom", y - doc["domain"]["min"][1].get<double>()),
-                                   distance("left", x - doc["domain"]["min"][0].get<double>())}) -
-                         r;
+  const double nearest =
+      std::min({distance(1, true, c.domain.max[1] - y), distance(1, false, y - c.domain.min[1]),
+                distance(0, false, x - c.domain.min[0])}) -
+      r;
   const double u = doc["reference"]["velocity"].get<double>();
   return 2.0 * nearest / c0 * u / r;
 }

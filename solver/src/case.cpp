@@ -163,6 +163,15 @@ ColumnSpec read_column(JsonReader r, const DomainSpec& domain) {
   return c;
 }
 
+// The sides of the rectangular domain, by name, as walls and sponges name them.
+const std::vector<std::string> kSideNames = {"left", "right", "bottom", "top"};
+WallSpec side_named(const std::string& name) {
+  WallSpec side;
+  side.axis = name == "left" || name == "right" ? 0 : 1;
+  side.high = name == "right" || name == "top";
+  return side;
+}
+
 std::vector<WallSpec> read_walls(const nlohmann::json& v, const std::string& path,
                                  const DomainSpec& domain) {
   if (!v.is_array()) throw CaseError(path, "must be an array of walls");
@@ -171,9 +180,9 @@ std::vector<WallSpec> read_walls(const nlohmann::json& v, const std::string& pat
   for (std::size_t k = 0; k < v.size(); ++k) {
     JsonReader r(v[k], path + "/" + std::to_string(k));
     WallSpec w;
-    const std::string side = r.choice("side", {"left", "right", "bottom", "top"});
-    w.axis = side == "left" || side == "right" ? 0 : 1;
-    w.high = side == "right" || side == "top";
+    const WallSpec side = side_named(r.choice("side", kSideNames));
+    w.axis = side.axis;
+    w.high = side.high;
     w.condition = r.choice("condition", {"free_slip", "no_slip"}, "free_slip") == "no_slip"
                       ? WallCondition::kNoSlip
                       : WallCondition::kFreeSlip;
@@ -498,14 +507,11 @@ SpongeSpec read_sponge(JsonReader& r, const Case& c) {
     if (!v.is_array() || v.empty()) throw CaseError(path, "must be a non-empty array of sides");
     for (std::size_t k = 0; k < v.size(); ++k) {
       const std::string at = path + "/" + std::to_string(k);
-      const std::vector<std::string> names = {"left", "right", "bottom", "top"};
-      if (!v[k].is_string() || std::find(names.begin(), names.end(), v[k]) == names.end()) {
+      if (!v[k].is_string() ||
+          std::find(kSideNames.begin(), kSideNames.end(), v[k]) == kSideNames.end()) {
         throw CaseError(at, "must be one of \"left\", \"right\", \"bottom\", \"top\"");
       }
-      const std::string name = v[k];
-      WallSpec side;
-      side.axis = name == "left" || name == "right" ? 0 : 1;
-      side.high = name == "right" || name == "top";
+      const WallSpec side = side_named(v[k].get<std::string>());
       if (!has_wall(side) && !inflow_side(side)) {
         throw CaseError(at, c.outflow && side.axis == 0
                                 ? "is the outflow's side, which has the non-reflecting outlet "

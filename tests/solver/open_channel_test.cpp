@@ -24,21 +24,8 @@ namespace {
 
 using nlohmann::json;
 
-class Collector : public Observer {
- public:
-  void on_sample(const Sample& s) override { samples.push_back(s); }
-  std::vector<Sample> samples;
-};
-
-// Runs j to its end (writing into out_dir where it is given) and returns its summary.
-json run_case(const json& j, Collector& rec, const std::filesystem::path& out_dir = {}) {
-  RunOptions options;
-  options.out_dir = out_dir;
-  Simulation sim = assemble(make_scene(Case::from_json(j)), options);
-  RunControl control;
-  EXPECT_EQ(sim.run(rec, control), RunOutcome::kFinished);
-  return sim.summary();
-}
+using test::Collector;
+using test::run_case;
 
 // The rows t,body,s,x,y,cp of surface_pressure.csv at time t: the points and their C_p.
 struct SurfacePressure {
@@ -134,25 +121,9 @@ TEST(OpenChannel, EmptyChannelKeepsAUniformFlowAndItsParticleCount) {
 // The rms of the pressure at the channel's middle over the second half of a run whose inflow is
 // switched on abruptly: the start-up's sound, ρ0 c0 U = 10 ρ0 U² strong, and its echoes.
 double echo_rms(bool non_reflecting) {
-  json j = test::channel_case(0.05, 6.0, 100.0, 0.0, 4.0, 1.0, false);
-  j["inflow"] = {{"ramp_time", 0.1}};
-  j["outflow"] = {{"non_reflecting", non_reflecting}};
-  j["probes"] = {{{"name", "p_mid"}, {"type", "pressure"}, {"point", {2.0, 0.0}}}};
-  j["output"]["every"] = 0.02;
   Collector rec;
-  run_case(j, rec);
-  double sum = 0.0, sum2 = 0.0;
-  int n = 0;
-  for (const Sample& sample : rec.samples) {
-    if (sample.t < 3.0) continue;
-    const double p = sample.probes.at("p_mid");
-    sum += p;
-    sum2 += p * p;
-    ++n;
-  }
-  EXPECT_GT(n, 100);
-  const double mean = sum / n;
-  return std::sqrt(std::max(0.0, sum2 / n - mean * mean));
+  run_case(test::echo_channel_case(non_reflecting), rec);
+  return test::probe_rms_after(rec.samples, "p_mid", 3.0);
 }
 
 TEST(OpenChannel, NonReflectingOutletLetsTheStartUpSoundOut) {

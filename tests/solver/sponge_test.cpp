@@ -7,44 +7,16 @@
 #include <cmath>
 
 #include "channel_cases.hpp"
-#include "sph/case.hpp"
 #include "sph/case_error.hpp"
-#include "sph/scene.hpp"
-#include "sph/simulation.hpp"
 
 namespace sph {
 namespace {
 
 using nlohmann::json;
 
-class Collector : public Observer {
- public:
-  void on_sample(const Sample& s) override { samples.push_back(s); }
-  std::vector<Sample> samples;
-};
-
-// The RMS of probe `name` about its mean over the samples at t >= from.
-double rms_after(const std::vector<Sample>& samples, const char* name, double from) {
-  double sum = 0.0, sum2 = 0.0;
-  int n = 0;
-  for (const Sample& s : samples) {
-    if (s.t < from) continue;
-    const double p = s.probes.at(name);
-    sum += p;
-    sum2 += p * p;
-    ++n;
-  }
-  EXPECT_GT(n, 50);
-  const double mean = sum / n;
-  return std::sqrt(std::max(0.0, sum2 / n - mean * mean));
-}
-
-json run_case(const json& j, Collector& rec) {
-  Simulation sim = assemble(make_scene(Case::from_json(j)), RunOptions{});
-  RunControl control;
-  EXPECT_EQ(sim.run(rec, control), RunOutcome::kFinished);
-  return sim.summary();
-}
+using test::Collector;
+using test::probe_rms_after;
+using test::run_case;
 
 // A closed tank 1 x 3 (c0 = 10, a crossing in 0.3) whose fluid starts at 0.1 upwards: the
 // start sends a plane wave of amplitude ρ0 c0 v = 1 up and down between the bottom and the top,
@@ -74,7 +46,7 @@ double tank_sound(bool sponge) {
     EXPECT_EQ(summary.at("sponge").at("sides").size(), 2u);
     EXPECT_NEAR(summary.at("sponge").at("strength").get<double>(), 9.0 * 10.0 / 0.75, 1e-9);
   }
-  return rms_after(rec.samples, "p_mid", 1.5);  // after five crossings
+  return probe_rms_after(rec.samples, "p_mid", 1.5);  // after five crossings
 }
 
 TEST(Sponge, LayersAtTheWallsAbsorbTheSoundOfAnImpulsiveStart) {
@@ -89,15 +61,11 @@ TEST(Sponge, LayersAtTheWallsAbsorbTheSoundOfAnImpulsiveStart) {
 // start's sound comes back from the outlet; the inflow, imposing its velocity, reflects it
 // again, unless a layer lines the inflow's side.
 double channel_echo(bool sponge) {
-  json j = test::channel_case(0.05, 6.0, 100.0, 0.0, 4.0, 1.0, false);
-  j["inflow"] = {{"ramp_time", 0.1}};
-  j["outflow"] = {{"non_reflecting", false}};
-  j["probes"] = {{{"name", "p_mid"}, {"type", "pressure"}, {"point", {2.0, 0.0}}}};
-  j["output"]["every"] = 0.02;
+  json j = test::echo_channel_case(/*non_reflecting_outlet=*/false);
   if (sponge) j["sponge"] = {{"width", 1.0}, {"sides", {"left"}}};
   Collector rec;
   run_case(j, rec);
-  return rms_after(rec.samples, "p_mid", 3.0);
+  return probe_rms_after(rec.samples, "p_mid", 3.0);
 }
 
 TEST(Sponge, ALayerAtTheInflowAbsorbsTheEchoOfAFixedPressureOutlet) {

@@ -33,7 +33,6 @@ class Sponge final : public Module {
 
   // σ at point x: the largest over the lined sides (a corner takes the deeper layer's).
   double strength(double x, double y) const;
-  double max_strength() const { return sigma_max_; }
 
  private:
   struct Side {

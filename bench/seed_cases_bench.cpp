@@ -6,8 +6,10 @@
 //   <name>_coefficients.csv/.png   C_D and C_L against time (the paper's figs. 2 and 5)
 //   <name>_cost.csv                particles per level, the uniform equivalent and the saving,
 //                                  wall time, steps, particle-steps/s, the mean coefficients and
-//                                  St over the developed wake, the run's worst disorder, smallest
-//                                  spacing, largest void fraction and lost particles
+//                                  St over the developed wake (after t U/L = 2.5 for the NACA, 5
+//                                  for the cylinder; "-" until 3 periods have been shed), the
+//                                  run's worst disorder, smallest spacing, largest void fraction
+//                                  and lost particles
 //   <name>_vorticity_t<T>.png      vorticity at the paper's times that the run reached (figs. 1,
 //                                  3, 6, 7): NACA t U/c = 7.488, 15.64, 24.46; cylinder t U/D =
 //                                  1.969, 9.938, 18.0 (the runs write snapshots at those times)
@@ -38,6 +40,7 @@
 #include "bench_table.hpp"
 #include "particle_picture.hpp"
 #include "sph/case.hpp"
+#include "sph/coefficients.hpp"
 #include "sph/plot.hpp"
 #include "sph/scene.hpp"
 #include "sph/simulation.hpp"
@@ -55,11 +58,12 @@ struct SeedCase {
   std::optional<double> pressure_time;
   double vorticity_range = 20.0;  // in U/L
   double x0, x1, y0, y1;          // the pictures' window, in L
+  double developed_from;          // the start-up's end, in L/U: the wake's means start after it
 };
 
 const SeedCase kNaca{
-    "naca", "cases/naca0010_re10000.json", {7.488, 15.64, 24.46}, 7.488, 20.0, -1.5, 8.0, -3.0,
-    2.0};
+    "naca", "cases/naca0010_re10000.json", {7.488, 15.64, 24.46}, 7.488, 20.0, -1.5, 8.0, -3.0, 2.0,
+    2.5};
 const SeedCase kCylinder{"cylinder",
                          "cases/cylinder_re9500.json",
                          {1.969, 9.938, 18.0},
@@ -68,7 +72,8 @@ const SeedCase kCylinder{"cylinder",
                          -1.5,
                          8.0,
                          -2.5,
-                         2.5};
+                         2.5,
+                         5.0};
 
 // A CSV file with a header row, as columns of numbers; a cell that is not a number (a body's
 // name) reads as NaN.
@@ -191,6 +196,31 @@ History coefficients_of(const fs::path& run) {
   const fs::path path = run / "coefficients.csv";
   const auto cols = read_columns(path);
   return {column(cols, "t", path), column(cols, "cd", path), column(cols, "cl", path)};
+}
+
+// Fewer periods than this after the start-up give no developed-wake figures: two up-crossings of
+// the start-up's lift are no shedding frequency.
+constexpr int kMinPeriods = 3;
+
+// The shedding after the start-up (t U/L >= developed_from), analysed as sph-run's summary
+// analyses the whole run (the same smoothing of C_L); nullopt while fewer than kMinPeriods
+// periods have come.
+std::optional<sph::CoefficientAnalysis> developed_wake(const History& h, const SeedCase& sc,
+                                                       double length, double velocity) {
+  History d;
+  for (std::size_t k = 0; k < h.t.size(); ++k) {
+    if (h.t[k] * velocity / length < sc.developed_from) continue;
+    d.t.push_back(h.t[k]);
+    d.cd.push_back(h.cd[k]);
+    d.cl.push_back(h.cl[k]);
+  }
+  sph::CoefficientAnalysisParams prm;
+  prm.length = length;
+  prm.velocity = velocity;
+  prm.smoothing = 0.25 * length / velocity;  // as sph-run's forces module
+  const sph::CoefficientAnalysis a = sph::analyse_coefficients(d.t, d.cd, d.cl, prm);
+  if (!a.periodic || a.periods < kMinPeriods) return std::nullopt;
+  return a;
 }
 
 // Linear interpolation of (x, y) at x0, or NaN outside the data.
@@ -340,30 +370,35 @@ void report(const fs::path& run, const json& doc, const SeedCase& sc, const fs::
     sph::write_plot(fig, out / (name + "_coefficients.png"), 1000, 520);
   }
   const RunExtremes e = extremes_of(run);
-  const json& c = summary["coefficients"];
+  const double length = doc["reference"]["length"].get<double>();
+  const double u = doc["reference"]["velocity"].get<double>();
+  const auto wake = developed_wake(h, sc, length, u);
   std::string by_level;
   for (const auto& n : summary["particles_by_level"]) {
     by_level += (by_level.empty() ? "" : "/") + std::to_string(n.get<long>());
   }
   const double dx = doc["dx"].get<double>();
   const int finest = static_cast<int>(summary["particles_by_level"].size()) - 1;
-  const double length = doc["reference"]["length"].get<double>();
   Table table({"case", "t_end", "L_over_dx_body", "particles_by_level", "particles",
                "uniform_equivalent", "saving", "steps", "wall_s", "particle_steps_per_s", "cd_mean",
-               "cl_mean", "strouhal", "window_start", "max_disorder", "min_spacing_dx",
+               "cl_mean", "strouhal", "periods", "window_start", "max_disorder", "min_spacing_dx",
                "max_void_fraction", "lost_particles"});
   const auto num = [&](const json& v) { return v.is_number() ? Table::number(v) : "-"; };
-  table.add_row({name, num(summary["t"]), Table::number(length / (dx / std::exp2(finest))),
-                 by_level, num(summary["particles"]), num(summary["uniform_equivalent_particles"]),
-                 num(summary["refinement"]["saving"]), num(summary["steps"]),
-                 num(summary["wall_s"]), num(summary["particle_steps_per_s"]), num(c["cd_mean"]),
-                 num(c["cl_mean"]), num(c["strouhal"]), num(c["window"]["start"]),
-                 Table::number(e.max_disorder), Table::number(e.min_spacing),
-                 Table::number(e.max_void), Table::number(e.lost)});
+  // "-" until the wake has shed kMinPeriods periods after the start-up.
+  const auto of_wake = [&](double sph::CoefficientAnalysis::*field) {
+    return wake ? Table::number((*wake).*field) : std::string("-");
+  };
+  table.add_row(
+      {name, num(summary["t"]), Table::number(length / (dx / std::exp2(finest))), by_level,
+       num(summary["particles"]), num(summary["uniform_equivalent_particles"]),
+       num(summary["refinement"]["saving"]), num(summary["steps"]), num(summary["wall_s"]),
+       num(summary["particle_steps_per_s"]), of_wake(&sph::CoefficientAnalysis::cd_mean),
+       of_wake(&sph::CoefficientAnalysis::cl_mean), of_wake(&sph::CoefficientAnalysis::strouhal),
+       wake ? std::to_string(wake->periods) : std::string("-"),
+       of_wake(&sph::CoefficientAnalysis::window_start), Table::number(e.max_disorder),
+       Table::number(e.min_spacing), Table::number(e.max_void), Table::number(e.lost)});
   table.print(fmt::format("{}: cost, coefficients over the developed wake, stability", name));
   table.write_csv(out / (name + "_cost.csv"));
-
-  const double u = doc["reference"]["velocity"].get<double>();
   for (double t : sc.picture_times) {
     const auto snap = snapshot_at(run, t);
     if (!snap) continue;

@@ -206,10 +206,11 @@ History coefficients_of(const fs::path& run) {
 constexpr int kMinPeriods = 3;
 
 // The shedding after the start-up (t U/L >= developed_from), analysed as sph-run's summary
-// analyses the whole run (the same smoothing of C_L); nullopt while fewer than kMinPeriods
-// periods have come.
+// analyses the whole run, with the C_L smoothing its summary states; nullopt while fewer than
+// kMinPeriods periods have come.
 std::optional<sph::CoefficientAnalysis> developed_wake(const History& h, const SeedCase& sc,
-                                                       double length, double velocity) {
+                                                       double length, double velocity,
+                                                       double cl_smoothing) {
   History d;
   for (std::size_t k = 0; k < h.t.size(); ++k) {
     if (h.t[k] * velocity / length < sc.developed_from) continue;
@@ -220,7 +221,7 @@ std::optional<sph::CoefficientAnalysis> developed_wake(const History& h, const S
   sph::CoefficientAnalysisParams prm;
   prm.length = length;
   prm.velocity = velocity;
-  prm.smoothing = 0.25 * length / velocity;  // as sph-run's forces module
+  prm.smoothing = cl_smoothing;
   const sph::CoefficientAnalysis a = sph::analyse_coefficients(d.t, d.cd, d.cl, prm);
   if (!a.periodic || a.periods < kMinPeriods) return std::nullopt;
   return a;
@@ -375,7 +376,8 @@ void report(const fs::path& run, const json& doc, const SeedCase& sc, const fs::
   const RunExtremes e = extremes_of(run);
   const double length = doc["reference"]["length"].get<double>();
   const double u = doc["reference"]["velocity"].get<double>();
-  const auto wake = developed_wake(h, sc, length, u);
+  const auto wake =
+      developed_wake(h, sc, length, u, summary.at("coefficients").at("cl_smoothing").get<double>());
   std::string by_level;
   for (const auto& n : summary["particles_by_level"]) {
     by_level += (by_level.empty() ? "" : "/") + std::to_string(n.get<long>());

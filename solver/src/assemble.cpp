@@ -41,8 +41,11 @@ Simulation assemble(const Scene& scene, RunOptions options) {
   } else if (!scene.input.walls.empty()) {
     sim.add_module(make_wall_boundary(scene));
   }
-  if (!scene.input.walls.empty() && scene.input.scheme.wall_repulsion) {
-    sim.add_module(std::make_unique<WallRepulsion>(scene));
+  const WallRepulsion* spring = nullptr;
+  if ((!scene.input.walls.empty() || bodies) && scene.input.scheme.wall_repulsion) {
+    auto made = std::make_unique<WallRepulsion>(scene, bodies);
+    spring = made.get();
+    sim.add_module(std::move(made));
   }
   if (scene.open_channel) sim.add_module(std::make_unique<OpenBoundary>(scene));
   if (scene.input.damping) sim.add_module(std::make_unique<Damping>(scene));
@@ -50,7 +53,7 @@ Simulation assemble(const Scene& scene, RunOptions options) {
   if (scene.free_surface) sim.add_module(std::make_unique<FreeSurface>());
   if (scene.still_water) sim.add_module(std::make_unique<StillWaterErrors>(*scene.still_water));
   if (!scene.input.probes.empty()) sim.add_module(std::make_unique<Probes>(scene, out_dir));
-  if (bodies) sim.add_module(std::make_unique<Forces>(scene, *bodies, out_dir));
+  if (bodies) sim.add_module(std::make_unique<Forces>(scene, *bodies, out_dir, spring));
   // Last: the packing needs every particle, ghosts and buffers included.
   if (bodies && scene.input.initial.packing) {
     sim.add_module(std::make_unique<Packing>(scene, *bodies));

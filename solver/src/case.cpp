@@ -179,10 +179,7 @@ std::vector<WallSpec> read_walls(const nlohmann::json& v, const std::string& pat
   std::vector<WallSpec> walls;
   for (std::size_t k = 0; k < v.size(); ++k) {
     JsonReader r(v[k], path + "/" + std::to_string(k));
-    WallSpec w;
-    const WallSpec side = side_named(r.choice("side", kSideNames));
-    w.axis = side.axis;
-    w.high = side.high;
+    WallSpec w = side_named(r.choice("side", kSideNames));
     w.condition = r.choice("condition", {"free_slip", "no_slip"}, "free_slip") == "no_slip"
                       ? WallCondition::kNoSlip
                       : WallCondition::kFreeSlip;
@@ -507,11 +504,7 @@ SpongeSpec read_sponge(JsonReader& r, const Case& c) {
     if (!v.is_array() || v.empty()) throw CaseError(path, "must be a non-empty array of sides");
     for (std::size_t k = 0; k < v.size(); ++k) {
       const std::string at = path + "/" + std::to_string(k);
-      if (!v[k].is_string() ||
-          std::find(kSideNames.begin(), kSideNames.end(), v[k]) == kSideNames.end()) {
-        throw CaseError(at, "must be one of \"left\", \"right\", \"bottom\", \"top\"");
-      }
-      const WallSpec side = side_named(v[k].get<std::string>());
+      const WallSpec side = side_named(choice_of(v[k], at, kSideNames));
       if (!has_wall(side) && !inflow_side(side)) {
         throw CaseError(at, c.outflow && side.axis == 0
                                 ? "is the outflow's side, which has the non-reflecting outlet "

@@ -87,8 +87,10 @@ std::optional<Vec> interpolate_velocity(const Particles& particles,
   return Vec(sys.shepard(fu), sys.shepard(fv));
 }
 
-Forces::Forces(const Scene& scene, const Bodies& bodies, std::filesystem::path out_dir)
+Forces::Forces(const Scene& scene, const Bodies& bodies, std::filesystem::path out_dir,
+               const WallRepulsion* spring)
     : bodies_(bodies),
+      spring_(spring),
       rho0_(scene.input.fluid.rho0),
       u_ref_(scene.input.reference.velocity),
       l_ref_(scene.input.reference.length),
@@ -136,7 +138,8 @@ BodyForce Forces::stage_force(const StageContext& ctx, std::size_t b) const {
   const bool morris = ctx.physics.morris;  // the momentum pass's viscous operator
   // The fluid particles that can have ghosts of b in their list lie in its box, widened by the
   // list's radius.
-  Box box = bodies_.geometry(b).bounds();
+  const BodyGeometry& body = bodies_.geometry(b);
+  Box box = body.bounds();
   box.min.array() -= ctx.neighbours.radius();
   box.max.array() += ctx.neighbours.radius();
   const auto ghost_of_b = [g0, g1](std::uint32_t j) { return j >= g0 && j < g1; };
@@ -162,6 +165,11 @@ BodyForce Forces::stage_force(const StageContext& ctx, std::size_t b) const {
       });
       fpx += vi_vol * sx;
       fpy += vi_vol * sy;
+      if (spring_) {
+        const Vec a = spring_->body_acceleration(body, Vec(x[i], y[i]), p.level[i]);
+        fpx -= p.m[i] * a[0];
+        fpy -= p.m[i] * a[1];
+      }
       fvx -= vi_vol * kmu * tx;
       fvy -= vi_vol * kmu * ty;
     }

@@ -149,11 +149,8 @@ void JsonReader::require(bool ok, std::string_view key, std::string_view rule) c
 }
 
 std::string JsonReader::choice(std::string_view key, const std::vector<std::string>& allowed) {
-  std::string v = string(key);
-  for (const auto& a : allowed) {
-    if (a == v) return v;
-  }
-  throw CaseError(path_of(key), fmt::format("must be one of: {}", fmt::join(allowed, ", ")));
+  string(key);  // a missing key or one of the wrong type is reported as such
+  return choice_of(get(key), path_of(key), allowed);
 }
 
 std::string JsonReader::choice(std::string_view key, const std::vector<std::string>& allowed,
@@ -168,6 +165,16 @@ void JsonReader::finish() const {
                       "unknown key" + did_you_mean(key, {known_.begin(), known_.end()}));
     }
   }
+}
+
+std::string choice_of(const nlohmann::json& value, const std::string& path,
+                      const std::vector<std::string>& allowed) {
+  if (value.is_string()) {
+    for (const auto& a : allowed) {
+      if (a == value.get_ref<const std::string&>()) return a;
+    }
+  }
+  throw CaseError(path, fmt::format("must be one of: {}", fmt::join(allowed, ", ")));
 }
 
 }  // namespace sph

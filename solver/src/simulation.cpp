@@ -34,12 +34,16 @@ Physics physics_of(const Scene& s) {
   return p;
 }
 
+// Multi-rate steps (scheme.multirate) need levels that step at different rates.
+bool multirate_of(const Scene& s) {
+  return s.input.scheme.multirate && s.finest_level > 0;
+}
+
 // The skin is neighbour_skin times dx for every level, or, multi-rate with refinement, times each
 // level's own spacing (the finest's, doubled per coarser level), or with neighbour_skin_by_level
-// false times the finest spacing for every level. As multirate_ is decided in the constructor:
-// the checkpoint records which.
+// false times the finest spacing for every level. The checkpoint records which.
 NeighbourSearch neighbours_of(const Scene& s, const Physics& p) {
-  const bool multirate = s.input.scheme.multirate && s.finest_level > 0;
+  const bool multirate = multirate_of(s);
   const double spacing = multirate ? s.dx / static_cast<double>(1 << s.finest_level) : s.dx;
   return NeighbourSearch(s.grid.min, s.grid.max,
                          Periodicity(s.domain.min, s.domain.max, s.periodic), p.kernel.support,
@@ -69,7 +73,7 @@ Simulation::Simulation(Scene scene, RunOptions options)
     sp.correct = scene_.input.scheme.shifting_correction;
     shifting_.emplace(sp);
   }
-  multirate_ = scene_.input.scheme.multirate && physics_.levels.count() > 1;
+  multirate_ = multirate_of(scene_);
   builds_called_by_level_.assign(static_cast<std::size_t>(scene_.finest_level) + 1, 0);
   add_fluid_lattice(scene_, physics_, particles_);
   if (!options_.out_dir.empty()) {

@@ -113,6 +113,11 @@ const BadCase kBadCases[] = {
        j["sponge"] = {{"sides", {"top"}}};
      },
      "/sponge/sides/0"},
+    {"sponge on a side that is no side",
+     [](json& j) {
+       j["sponge"] = {{"sides", {"west"}}};
+     },
+     "/sponge/sides/0"},
     {"sponge of negative width",
      [](json& j) {
        j["sponge"] = {{"width", -1}};

@@ -1,16 +1,22 @@
 // The walls' short-range repulsion (wall_repulsion.hpp) on the shipped dam break
 // (cases/dam_break.json, to t = 1.0, the surge front at x ≈ 7): with it no fluid particle
 // crosses the floor, and the put-back safeguard never fires; without it the tip of the surge
-// front sinks through the floor and is put back, so the test can fail.
+// front sinks through the floor and is put back, so the test can fail. And the bodies' spring,
+// by hand on particles placed about a cylinder: its size, its direction, its reach, and its
+// stiffness per level under multi-rate steps.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
+#include "channel_cases.hpp"
+#include "sph/bodies.hpp"
 #include "sph/case.hpp"
 #include "sph/json_paths.hpp"
 #include "sph/scene.hpp"
 #include "sph/simulation.hpp"
+#include "sph/wall_repulsion.hpp"
 
 namespace sph {
 namespace {
@@ -43,6 +49,79 @@ TEST(WallRepulsion, NoParticleCrossesTheFloorOfTheDamBreak) {
   const nlohmann::json without = wall_reflections(false);
   EXPECT_FALSE(without.contains("wall_repulsion"));
   EXPECT_GT(without["diagnostics"]["wall_reflections"].get<std::int64_t>(), 20);
+}
+
+// The accelerations the spring gives fluid particles at `at` (with their levels) near the
+// channel's cylinder (radius 1/2 at the origin), and the summary's finest-level stiffness.
+struct Repelled {
+  std::vector<Vec> du;
+  double stiffness = 0.0;
+};
+
+Repelled repelled(const nlohmann::json& j, const std::vector<Vec>& at,
+                  const std::vector<int>& levels) {
+  const Scene scene = make_scene(Case::from_json(j));
+  const Physics physics = assemble(scene).physics();
+  Bodies bodies(scene);
+  WallRepulsion spring(scene, &bodies);
+  Particles p;
+  p.resize(at.size());
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    p.kind[i] = Kind::kFluid;
+    p.level[i] = static_cast<std::uint8_t>(levels[i]);
+    p.m[i] = 1.0;
+    p.rho[i] = 1.0;
+    for (int d = 0; d < kDim; ++d) p.r[static_cast<std::size_t>(d)][i] = at[i][d];
+  }
+  StageFields f;
+  f.resize(p.size());
+  const NeighbourSearch neighbours(scene.grid.min, scene.grid.max,
+                                   Periodicity(scene.domain.min, scene.domain.max, scene.periodic),
+                                   physics.kernel.support, 0.0);
+  StageContext ctx{p, f, neighbours, physics, scene, 0.0, 0, p.size()};
+  spring.after_rates(ctx);
+  Repelled out;
+  for (std::size_t i = 0; i < at.size(); ++i) out.du.emplace_back(f.du[0][i], f.du[1][i]);
+  nlohmann::json summary;
+  spring.add_to_summary(summary);
+  out.stiffness = summary["wall_repulsion"]["stiffness"].get<double>();
+  return out;
+}
+
+TEST(WallRepulsion, PushesAParticleOffABodyAlongItsNormalWithinAQuarterSpacing) {
+  const double dx = 0.1, r0 = dx / 4;
+  const nlohmann::json j = test::channel_case(dx, 1.0, 100.0, -2.0, 4.0, 4.0);
+  const Vec diagonal = Vec(1.0, 1.0).normalized();
+  const Repelled r = repelled(j,
+                              {Vec(0.5 + 0.5 * r0, 0.0), diagonal * (0.5 + 0.3 * r0),
+                               Vec(0.5 + 1.1 * r0, 0.0), Vec(0.0, -0.5 + 0.2 * r0)},
+                              {0, 0, 0, 0});
+  const double k = r.stiffness;
+  ASSERT_GT(k, 0.0);
+  EXPECT_NEAR(r.du[0][0], k * 0.5 * r0, 1e-9 * k * r0);
+  EXPECT_NEAR(r.du[0][1], 0.0, 1e-9 * k * r0);
+  EXPECT_NEAR((r.du[1] - k * 0.7 * r0 * diagonal).norm(), 0.0, 1e-6 * k * r0);
+  EXPECT_EQ(r.du[2], Vec::Zero());  // beyond the reach
+  // Inside the body (put back at the step's end): the full k r0, out through the nearest side.
+  EXPECT_NEAR(r.du[3][1], -k * r0, 1e-9 * k * r0);
+  EXPECT_NEAR(r.du[3][0], 0.0, 1e-9 * k * r0);
+}
+
+TEST(WallRepulsion, IsSofterOnTheCoarserLevelsOfAMultiRateRun) {
+  // Level 1 around the body: it steps at the finest Δt, level 0 at twice it, so level 0's
+  // spring has half the ω, a quarter of the stiffness (ω Δt_k = 1 at each level).
+  const double dx = 0.1;
+  nlohmann::json j = test::channel_case(dx, 1.0, 100.0, -2.0, 4.0, 4.0);
+  j["refinement"] = {{{"level", 1}, {"circle", {{"centre", {0.0, 0.0}}, {"radius", 1.5}}}}};
+  const std::vector<Vec> at = {Vec(0.5 + dx / 16, 0.0), Vec(-0.5 - dx / 8, 0.0)};
+  for (const bool multirate : {true, false}) {
+    j["scheme"]["multirate"] = multirate;
+    const Repelled r = repelled(j, at, {1, 0});
+    const double k = r.stiffness;
+    EXPECT_NEAR(r.du[0][0], k * dx / 16, 1e-9 * k * dx) << "multirate " << multirate;
+    EXPECT_NEAR(r.du[1][0], -(multirate ? 0.25 : 1.0) * k * dx / 8, 1e-9 * k * dx)
+        << "multirate " << multirate;
+  }
 }
 
 }  // namespace

@@ -49,6 +49,13 @@ class BodyGeometry : public Solid {
   double radius() const { return local_radius(); }
   // The bounding box of the body as placed now.
   Box bounds() const;
+  // Whether x lies within `margin` of the shape's own-frame box (a cheap test before a distance:
+  // a thin profile at an angle fills a small part of its world box).
+  bool near_box(const Vec& x, double margin) const {
+    const Vec l = to_local(x);
+    return (l.array() >= local_lo_.array() - margin).all() &&
+           (l.array() <= local_hi_.array() + margin).all();
+  }
 
   std::optional<SurfaceMirror> mirror(const Vec& x) const override;
   bool inside(const Vec& x) const override;

@@ -5,6 +5,8 @@
 // momentum equation (paper eq. 2),
 //   F_b = Σ_i Σ_{j ∈ G_b} V_i V_j [ (p_i + p_j) - K μ π_ij ] ∇_i W_ij,
 //   V = m/ρ, π_ij = u_ji·r_ji / |r_ji|² with the ghosts' viscous (ASM) velocity, K = 2(n + 2).
+// Where the run has the bodies' short-range spring (wall_repulsion.hpp), its reaction
+// -Σ_i m_i a_i is added to the pressure part: it is a normal contact force of the fluid.
 // The pressure pairs take p_i + p_j even where the TIC switch (paper eq. 4) gives the fluid
 // p_j - p_i: that form is the smoothed gradient, whose ghost part does not integrate to the
 // surface force (a uniform pressure would push the fluid off the body and the body not at
@@ -39,6 +41,7 @@
 #include "sph/coefficients.hpp"
 #include "sph/csv_file.hpp"
 #include "sph/module.hpp"
+#include "sph/wall_repulsion.hpp"
 
 namespace sph {
 
@@ -62,8 +65,10 @@ struct BodyForce {
 
 class Forces final : public Module {
  public:
-  // out_dir: where the CSV files go; empty: nowhere.
-  Forces(const Scene& scene, const Bodies& bodies, std::filesystem::path out_dir);
+  // out_dir: where the CSV files go; empty: nowhere. `spring`: the bodies' short-range
+  // repulsion where the run has it (its reaction is part of the force), else null.
+  Forces(const Scene& scene, const Bodies& bodies, std::filesystem::path out_dir,
+         const WallRepulsion* spring = nullptr);
   ~Forces() override;
 
   std::string_view name() const override { return "forces"; }
@@ -90,6 +95,7 @@ class Forces final : public Module {
   void integrate_to(double t);
 
   const Bodies& bodies_;
+  const WallRepulsion* spring_;
   double rho0_, u_ref_, l_ref_;
   double dx_;
   std::vector<int> surface_level_;  // per body: the refinement level its surface lies in

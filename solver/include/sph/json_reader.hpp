@@ -65,4 +65,8 @@ class JsonReader {
   mutable std::set<std::string, std::less<>> known_;
 };
 
+// One of the given strings, for a value outside an object (an array's element) at `path`.
+std::string choice_of(const nlohmann::json& value, const std::string& path,
+                      const std::vector<std::string>& allowed);
+
 }  // namespace sph

@@ -19,9 +19,16 @@
 // Buchner): none 1 282 / 4 482; ω Δt = 1/2: 0 / 252; 1 (kept): 0 / 16; 3/2: – / 4. What is left
 // on Buchner are splash particles glued to a wall by their negative pressure (ρ = 0.991 ρ0),
 // whose mirrored ghosts attract them harder than the spring pushes within its stability limit.
-// On by default where a case has walls (`scheme.wall_repulsion`); the put-back of a particle
-// that still crosses a wall (ghost_boundary.hpp) stays as an alarm, `wall_reflections`.
-// Bodies do not have it yet.
+// Multi-rate (simulation.hpp), level k steps 2^(finest - k) finest steps at once, and its ω is
+// as much lower, so that ω Δt_k stays 1 at every level.
+// Bodies have the same spring within r0 of their surface, along the nearest surface point's
+// outward normal (body_geometry.hpp), d the signed distance, taken as 0 inside; the body's
+// frame moves with it, so the spring holds a particle off a moving or deforming surface too.
+// The spring's reaction, -Σ_i m_i a_i, is part of the body's force (forces.hpp, with the ghost
+// pairs' pressure part); `body_repulsion_cf`, sampled, is its size: |Σ_i m_i a_i| / (½ ρ0 U² L).
+// On by default where a case has walls or bodies (`scheme.wall_repulsion`); the put-back of a
+// particle that still crosses a wall or a body (ghost_boundary.hpp) stays as an alarm,
+// `wall_reflections`.
 #pragma once
 
 #include <array>
@@ -29,25 +36,46 @@
 #include <limits>
 
 #include "sph/module.hpp"
+#include "sph/smoothing.hpp"
 
 namespace sph {
 
+class Bodies;
+class BodyGeometry;
+
 class WallRepulsion final : public Module {
  public:
-  explicit WallRepulsion(const Scene& scene);
+  // `bodies` may be null (a tank without bodies); it must outlive the module.
+  WallRepulsion(const Scene& scene, const Bodies* bodies);
   std::string_view name() const override { return "wall_repulsion"; }
   void after_rates(StageContext& ctx) override;
   void add_diagnostics(const StageContext& ctx,
                        std::vector<std::pair<std::string, double>>& out) override;
   void add_to_summary(nlohmann::json& summary) const override;
 
+  // The spring's acceleration of a fluid particle of `level` at x from `body`, zero beyond its
+  // reach: what after_rates adds, and what the body's force (forces.hpp) takes back.
+  Vec body_acceleration(const BodyGeometry& body, const Vec& x, int level) const;
+
  private:
+  void add_wall_diagnostics(const Particles& p, std::size_t rows,
+                            std::vector<std::pair<std::string, double>>& out);
+  void add_body_diagnostics(const Particles& p, std::size_t rows,
+                            std::vector<std::pair<std::string, double>>& out);
+
   // Per axis and side (low, high): the wall's coordinate, or NaN where that side has no wall.
   std::array<std::array<double, 2>, kDim> wall_{};
-  double stiffness_ = 0.0;    // k
-  double r0_ = 0.0;           // of level 0: Δx / 4
+  bool has_walls_ = false;
+  double stiffness_ = 0.0;                                             // k of the finest level
+  std::array<double, LevelKernels::kMaxLevel + 1> level_stiffness_{};  // by level (.cpp)
+  double r0_ = 0.0;                                                    // of level 0: Δx / 4
   std::int64_t closest_ = 0;  // particles within r0 at the last sample
   double min_distance_ = std::numeric_limits<double>::infinity();  // smallest d / Δx_i sampled
+  const Bodies* bodies_ = nullptr;
+  double force_scale_ = 1.0;  // ½ ρ0 U² L, for body_repulsion_cf
+  std::int64_t body_closest_ = 0;
+  double body_min_distance_ = std::numeric_limits<double>::infinity();
+  double body_cf_max_ = 0.0;  // the largest body_repulsion_cf sampled
 };
 
 }  // namespace sph

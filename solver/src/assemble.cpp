@@ -41,10 +41,12 @@ Simulation assemble(const Scene& scene, RunOptions options) {
   } else if (!scene.input.walls.empty()) {
     sim.add_module(make_wall_boundary(scene));
   }
+  // The spring's reaction is part of the bodies' forces where it acts on them.
   const WallRepulsion* spring = nullptr;
-  if ((!scene.input.walls.empty() || bodies) && scene.input.scheme.wall_repulsion) {
-    auto made = std::make_unique<WallRepulsion>(scene, bodies);
-    spring = made.get();
+  const bool repel_bodies = bodies && scene.input.scheme.body_repulsion;
+  if ((!scene.input.walls.empty() && scene.input.scheme.wall_repulsion) || repel_bodies) {
+    auto made = std::make_unique<WallRepulsion>(scene, repel_bodies ? bodies : nullptr);
+    if (repel_bodies) spring = made.get();
     sim.add_module(std::move(made));
   }
   if (scene.open_channel) sim.add_module(std::make_unique<OpenBoundary>(scene));

@@ -9,6 +9,7 @@
 #include "sph/open_boundary.hpp"
 #include "sph/ramp.hpp"
 #include "sph/refinement.hpp"
+#include "sph/wall_repulsion.hpp"
 #include "sph/walls.hpp"
 
 namespace sph {
@@ -254,14 +255,19 @@ Bodies::Bodies(const Scene& scene) : specs_(scene.input.bodies), inflow_(scene.i
   area_drift_max_.assign(specs_.size(), 0.0);
 }
 
-void Bodies::initialise(Particles& particles, const Scene&, const Physics&) {
+void Bodies::initialise(Particles& particles, const Scene& scene, const Physics&) {
+  // With the bodies' spring (wall_repulsion.hpp), a lattice particle within its reach of a
+  // surface goes too: left there, the spring would push it off at t = 0 and set a fluid at rest
+  // moving (a lattice cut by a curved surface has particles at any distance from it).
+  const double reach = scene.input.scheme.body_repulsion ? kRepulsionReach * scene.dx : 0.0;
   std::vector<std::uint8_t> keep(particles.size(), 1);
   std::size_t removed = 0;
   for (std::size_t i = 0; i < particles.size(); ++i) {
     if (particles.kind[i] != Kind::kFluid) continue;
     const Vec x = particles.position(i);
+    const double margin = reach / static_cast<double>(1 << particles.level[i]);
     for (const auto& g : geometry_) {
-      if (g->inside(x)) {
+      if (g->near_box(x, margin) && g->signed_distance(x) < margin) {
         keep[i] = 0;
         ++removed;
         break;

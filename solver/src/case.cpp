@@ -107,6 +107,7 @@ SchemeSpec read_scheme(JsonReader r) {
   s.shifting_volume = weight == "volume";
   s.shifting_correction = r.boolean("shifting_correction", s.shifting_correction);
   s.wall_repulsion = r.boolean("wall_repulsion", s.wall_repulsion);
+  s.body_repulsion = r.boolean("body_repulsion", s.body_repulsion);
   const std::string viscous =
       r.choice("viscous", {"monaghan_gingold", "morris"}, "monaghan_gingold");
   s.viscous = viscous == "morris" ? ViscousOperator::kMorris : ViscousOperator::kMonaghanGingold;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "sph/archive.hpp"
 #include "sph/bodies.hpp"
 #include "sph/scene.hpp"
 #include "sph/stage_fields.hpp"
@@ -13,8 +14,7 @@
 namespace sph {
 namespace {
 
-// The spring's reach r0 in units of the particle's Δx.
-constexpr double kReach = 0.25;
+constexpr double kReach = kRepulsionReach;
 
 }  // namespace
 
@@ -34,7 +34,8 @@ WallRepulsion::WallRepulsion(const Scene& scene, const Bodies* bodies)
     level_stiffness_[static_cast<std::size_t>(k)] = stiffness_ / (slower * slower);
   }
   for (auto& sides : wall_) sides.fill(std::numeric_limits<double>::quiet_NaN());
-  has_walls_ = !scene.input.walls.empty();
+  has_walls_ = !scene.input.walls.empty() && scene.input.scheme.wall_repulsion;
+  if (!has_walls_) return;  // the bodies' spring alone (scheme.body_repulsion)
   for (const WallSpec& w : scene.input.walls) {
     wall_[static_cast<std::size_t>(w.axis)][w.high ? 1 : 0] =
         w.high ? scene.domain.max[w.axis] : scene.domain.min[w.axis];
@@ -151,6 +152,19 @@ void WallRepulsion::add_to_summary(nlohmann::json& summary) const {
     if (std::isfinite(body_min_distance_)) b["min_distance_over_dx"] = body_min_distance_;
     b["force_cf_max"] = body_cf_max_;
   }
+}
+
+void WallRepulsion::save(Archive& a) const {
+  a.put("min_distance", min_distance_);
+  a.put("body_min_distance", body_min_distance_);
+  a.put("body_cf_max", body_cf_max_);
+}
+
+void WallRepulsion::load(const Archive& a) {
+  // Checkpoints written before this module saved anything lack these.
+  if (a.has("min_distance")) min_distance_ = a.scalar("min_distance");
+  if (a.has("body_min_distance")) body_min_distance_ = a.scalar("body_min_distance");
+  if (a.has("body_cf_max")) body_cf_max_ = a.scalar("body_cf_max");
 }
 
 }  // namespace sph

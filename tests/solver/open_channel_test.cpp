@@ -136,12 +136,13 @@ TEST(OpenChannel, NonReflectingOutletLetsTheStartUpSoundOut) {
   EXPECT_LT(absorbing, 0.2 * reflecting);
 }
 
-TEST(Forces, BodyAtRestInFluidAtRestFeelsNoForce) {
+void expect_no_force_at_rest(bool body_repulsion) {
   // A closed box (walls all round), no inflow: nothing moves, so no force.
   json j = test::channel_case(0.1, 1.0, 20.0, -2.0, 3.0, 4.0);
   j.erase("inflow");
   j.erase("outflow");
   j["walls"] = {{{"side", "bottom"}}, {{"side", "top"}}, {{"side", "left"}}, {{"side", "right"}}};
+  j["scheme"]["body_repulsion"] = body_repulsion;
   Collector rec;
   const json s = run_case(j, rec);
   ASSERT_FALSE(rec.samples.empty());
@@ -153,6 +154,13 @@ TEST(Forces, BodyAtRestInFluidAtRestFeelsNoForce) {
   }
   EXPECT_LT(s["diagnostics"]["max_speed"].get<double>(), 1e-6);
 }
+
+TEST(Forces, BodyAtRestInFluidAtRestFeelsNoForce) { expect_no_force_at_rest(false); }
+
+// With the bodies' spring the lattice particles within its reach of the surface are removed at
+// the start; left there, the spring pushed them off and the fluid moved (max |u| 7·10⁻⁴, C_D
+// up to 5·10⁻³).
+TEST(Forces, BodyAtRestWithTheBodysSpringFeelsNoForce) { expect_no_force_at_rest(true); }
 
 TEST(Forces, ARefinedRunSamplesTheSurfacePressureAtItsSurfaceLevel) {
   // The cylinder of the test below in a band one level finer (D/Δx 20 at the body), to t = 2:

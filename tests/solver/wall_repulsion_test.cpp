@@ -90,7 +90,8 @@ Repelled repelled(const nlohmann::json& j, const std::vector<Vec>& at,
 
 TEST(WallRepulsion, PushesAParticleOffABodyAlongItsNormalWithinAQuarterSpacing) {
   const double dx = 0.1, r0 = dx / 4;
-  const nlohmann::json j = test::channel_case(dx, 1.0, 100.0, -2.0, 4.0, 4.0);
+  nlohmann::json j = test::channel_case(dx, 1.0, 100.0, -2.0, 4.0, 4.0);
+  j["scheme"]["body_repulsion"] = true;
   const Vec diagonal = Vec(1.0, 1.0).normalized();
   const Repelled r = repelled(j,
                               {Vec(0.5 + 0.5 * r0, 0.0), diagonal * (0.5 + 0.3 * r0),
@@ -112,6 +113,7 @@ TEST(WallRepulsion, IsSofterOnTheCoarserLevelsOfAMultiRateRun) {
   // spring has half the ω, a quarter of the stiffness (ω Δt_k = 1 at each level).
   const double dx = 0.1;
   nlohmann::json j = test::channel_case(dx, 1.0, 100.0, -2.0, 4.0, 4.0);
+  j["scheme"]["body_repulsion"] = true;
   j["refinement"] = {{{"level", 1}, {"circle", {{"centre", {0.0, 0.0}}, {"radius", 1.5}}}}};
   const std::vector<Vec> at = {Vec(0.5 + dx / 16, 0.0), Vec(-0.5 - dx / 8, 0.0)};
   for (const bool multirate : {true, false}) {

@@ -96,7 +96,8 @@ class Bodies final : public Module {
   explicit Bodies(const Scene& scene);
 
   std::string_view name() const override { return "bodies"; }
-  // Removes the fluid particles inside the bodies.
+  // Removes the fluid particles inside the bodies, and those within the spring's reach of their
+  // surfaces where the run has it (scheme.body_repulsion).
   void initialise(Particles& particles, const Scene& scene, const Physics& physics) override;
   // Places the moving bodies and their ghosts at the stage's time; sets the surfaces' motion.
   void before_rates(StageContext& ctx) override;
@@ -133,7 +134,7 @@ class Bodies final : public Module {
   std::vector<std::size_t> first_ghost_;
   std::size_t first_surface_ = 0;
   std::vector<GhostPoint> ghosts0_;  // the bodies' ghosts at their initial poses
-  std::size_t removed_ = 0;          // fluid particles removed from inside the bodies
+  std::size_t removed_ = 0;          // fluid particles removed from inside or next to the bodies
 };
 
 // The one ghost boundary of a scene with bodies or an open channel: the walls' ghosts on the

@@ -87,7 +87,10 @@ struct SchemeSpec {
   // level (false: shorter coarse lists, for runs whose builds the finest level calls for).
   bool neighbour_skin_by_level = true;
   bool wall_repulsion = true;  // the walls' short-range repulsion (wall_repulsion.hpp)
-  bool multirate = true;       // refined runs: level k steps at Δt_0 / 2^k (simulation.hpp)
+  // The same spring on the bodies' surfaces: off by default, as it lowers the surface pressure
+  // where the fluid presses on a body (wall_repulsion.hpp).
+  bool body_repulsion = false;
+  bool multirate = true;  // refined runs: level k steps at Δt_0 / 2^k (simulation.hpp)
   bool operator==(const SchemeSpec&) const = default;
 };
 

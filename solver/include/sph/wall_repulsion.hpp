@@ -26,9 +26,16 @@
 // frame moves with it, so the spring holds a particle off a moving or deforming surface too.
 // The spring's reaction, -Σ_i m_i a_i, is part of the body's force (forces.hpp, with the ghost
 // pairs' pressure part); `body_repulsion_cf`, sampled, is its size: |Σ_i m_i a_i| / (½ ρ0 U² L).
-// On by default where a case has walls or bodies (`scheme.wall_repulsion`); the put-back of a
-// particle that still crosses a wall or a body (ghost_boundary.hpp) stays as an alarm,
-// `wall_reflections`.
+// On by default where a case has walls (`scheme.wall_repulsion`); on the bodies only with
+// `scheme.body_repulsion`, off by default. Measured, with it: the shipped NACA's put-backs to
+// t U/c = 0.4 fall from 83 to 13 (none after the impulsive start), but where the fluid presses
+// on a body the spring takes part of the load, and the surface pressure falls: C_p at the front
+// stagnation point of the coarse Re = 20 cylinder (open_channel_test.cpp) drops to 0.885, below
+// the test's 0.9, and the volume balance of the swimming profile in a closed box goes from
+// 0.2 % to 0.45 % (midline_motion_test.cpp). With it, the lattice particles within r0 of a
+// surface are removed at the start (bodies.hpp), or the spring would set a fluid at rest moving.
+// The put-back of a particle that still crosses a wall or a body (ghost_boundary.hpp) stays as
+// an alarm, `wall_reflections`.
 #pragma once
 
 #include <array>
@@ -43,15 +50,22 @@ namespace sph {
 class Bodies;
 class BodyGeometry;
 
+// The spring's reach r0 in units of the particle's Δx.
+inline constexpr double kRepulsionReach = 0.25;
+
 class WallRepulsion final : public Module {
  public:
-  // `bodies` may be null (a tank without bodies); it must outlive the module.
+  // `bodies`: those the spring holds off (null: none); it must outlive the module.
   WallRepulsion(const Scene& scene, const Bodies* bodies);
   std::string_view name() const override { return "wall_repulsion"; }
   void after_rates(StageContext& ctx) override;
   void add_diagnostics(const StageContext& ctx,
                        std::vector<std::pair<std::string, double>>& out) override;
   void add_to_summary(nlohmann::json& summary) const override;
+  // The smallest distances and the largest force sampled so far, so that a restarted run's
+  // summary covers the whole run.
+  void save(Archive& a) const override;
+  void load(const Archive& a) override;
 
   // The spring's acceleration of a fluid particle of `level` at x from `body`, zero beyond its
   // reach: what after_rates adds, and what the body's force (forces.hpp) takes back.

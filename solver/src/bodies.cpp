@@ -267,7 +267,7 @@ void Bodies::initialise(Particles& particles, const Scene& scene, const Physics&
     const Vec x = particles.position(i);
     const double margin = reach / static_cast<double>(1 << particles.level[i]);
     for (const auto& g : geometry_) {
-      if (g->near_box(x, margin) && g->signed_distance(x) < margin) {
+      if (margin > 0 ? g->near_box(x, margin) && g->signed_distance(x) < margin : g->inside(x)) {
         keep[i] = 0;
         ++removed;
         break;

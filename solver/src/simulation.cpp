@@ -34,11 +34,6 @@ Physics physics_of(const Scene& s) {
   return p;
 }
 
-// Multi-rate steps (scheme.multirate) need levels that step at different rates.
-bool multirate_of(const Scene& s) {
-  return s.input.scheme.multirate && s.finest_level > 0;
-}
-
 // The skin is neighbour_skin times dx for every level, or, multi-rate with refinement, times each
 // level's own spacing (the finest's, doubled per coarser level), or with neighbour_skin_by_level
 // false times the finest spacing for every level. The checkpoint records which.

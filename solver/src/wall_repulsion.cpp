@@ -12,14 +12,8 @@
 #include "sph/stage_fields.hpp"
 
 namespace sph {
-namespace {
-
-constexpr double kReach = kRepulsionReach;
-
-}  // namespace
-
 WallRepulsion::WallRepulsion(const Scene& scene, const Bodies* bodies)
-    : r0_(kReach * scene.dx),
+    : r0_(kRepulsionReach * scene.dx),
       bodies_(bodies),
       force_scale_(0.5 * scene.input.fluid.rho0 * scene.input.reference.velocity *
                    scene.input.reference.velocity * scene.input.reference.length) {
@@ -28,7 +22,7 @@ WallRepulsion::WallRepulsion(const Scene& scene, const Bodies* bodies)
   stiffness_ = omega * omega;
   // Multi-rate, level k steps 2^(finest - k) times the finest Δt: its spring is as much softer
   // in ω, so that ω Δt_k stays 1 (a level-0 particle of the NACA's far walls had ω Δt_0 = 8).
-  const bool multirate = scene.input.scheme.multirate && scene.finest_level > 0;
+  const bool multirate = multirate_of(scene);
   for (int k = 0; k <= scene.finest_level; ++k) {
     const double slower = multirate ? static_cast<double>(1 << (scene.finest_level - k)) : 1.0;
     level_stiffness_[static_cast<std::size_t>(k)] = stiffness_ / (slower * slower);
@@ -92,13 +86,13 @@ void WallRepulsion::add_wall_diagnostics(const Particles& p, std::size_t rows,
   double nearest = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < rows; ++i) {
     if (p.kind[i] != Kind::kFluid) continue;
-    const double dx_i = r0_ / (kReach * static_cast<double>(1 << p.level[i]));
+    const double dx_i = r0_ / (kRepulsionReach * static_cast<double>(1 << p.level[i]));
     for (std::size_t d = 0; d < kDim; ++d) {
       for (int side = 0; side < 2; ++side) {
         const double gap = side == 0 ? p.r[d][i] - wall_[d][0] : wall_[d][1] - p.r[d][i];
         if (!(gap < std::numeric_limits<double>::infinity())) continue;  // NaN: no wall there
         nearest = std::min(nearest, gap / dx_i);
-        close += gap < kReach * dx_i ? 1 : 0;
+        close += gap < kRepulsionReach * dx_i ? 1 : 0;
       }
     }
   }
@@ -116,14 +110,14 @@ void WallRepulsion::add_body_diagnostics(const Particles& p, std::size_t rows,
   Vec force = Vec::Zero();
   for (std::size_t i = 0; i < rows; ++i) {
     if (p.kind[i] != Kind::kFluid) continue;
-    const double dx_i = r0_ / (kReach * static_cast<double>(1 << p.level[i]));
+    const double dx_i = r0_ / (kRepulsionReach * static_cast<double>(1 << p.level[i]));
     const Vec x = p.position(i);
     for (std::size_t b = 0; b < bodies_->count(); ++b) {
       const BodyGeometry& body = bodies_->geometry(b);
       if (!body.near_box(x, dx_i)) continue;
       const double gap = body.signed_distance(x);
       body_nearest = std::min(body_nearest, gap / dx_i);
-      if (gap >= kReach * dx_i) continue;
+      if (gap >= kRepulsionReach * dx_i) continue;
       ++body_close;
       force += p.m[i] * body_acceleration(body, x, p.level[i]);
     }
@@ -138,7 +132,7 @@ void WallRepulsion::add_body_diagnostics(const Particles& p, std::size_t rows,
 }
 
 void WallRepulsion::add_to_summary(nlohmann::json& summary) const {
-  summary["wall_repulsion"] = {{"stiffness", stiffness_}, {"r0_over_dx", kReach}};
+  summary["wall_repulsion"] = {{"stiffness", stiffness_}, {"r0_over_dx", kRepulsionReach}};
   if (has_walls_) summary["wall_repulsion"]["repelled_at_last_sample"] = closest_;
   // The smallest distance of a fluid particle from a wall at any sample, in its Δx.
   if (std::isfinite(min_distance_)) {

@@ -71,4 +71,9 @@ struct Scene {
 // the solver cannot build.
 Scene make_scene(const Case& c);
 
+// Multi-rate steps (scheme.multirate) need levels that step at different rates.
+inline bool multirate_of(const Scene& s) {
+  return s.input.scheme.multirate && s.finest_level > 0;
+}
+
 }  // namespace sph

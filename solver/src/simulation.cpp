@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -50,6 +51,9 @@ NeighbourSearch neighbours_of(const Scene& s, const Physics& p) {
 double on_grid(std::int64_t k, double interval) {
   return static_cast<double>(k) * interval;
 }
+
+// Output times closer than this (relative to the time) are one event (next_event_time).
+constexpr double kSameEventTolerance = 1e-12;
 
 }  // namespace
 
@@ -271,9 +275,20 @@ double Simulation::next_event_time() const {
     while (on_grid(k, interval) <= t_) ++k;
     return on_grid(k, interval);
   };
-  return std::min({after_now(next_sample_, scene_.input.output.every),
-                   after_now(next_snapshot_, scene_.input.output.snapshot_every),
-                   next_listed_snapshot(), scene_.input.end_time});
+  const std::array<double, 4> events{after_now(next_sample_, scene_.input.output.every),
+                                     after_now(next_snapshot_, scene_.input.output.snapshot_every),
+                                     next_listed_snapshot(), scene_.input.end_time};
+  // Times a few ulps apart are one event: where the grids meet (k·every = j·snapshot_every in
+  // exact arithmetic) the two products round apart, 6 · 0.3 < 45 · 0.04, and a step landing on
+  // the first would leave a step of 10⁻¹⁶ to the second. The step lands on the latest of them,
+  // so every one is due at once.
+  const double first = *std::min_element(events.begin(), events.end());
+  const double close = kSameEventTolerance * std::max(1.0, std::abs(first));
+  double last = first;
+  for (double e : events) {
+    if (e <= first + close) last = std::max(last, e);
+  }
+  return last;
 }
 
 double Simulation::next_listed_snapshot() const {
@@ -325,7 +340,8 @@ void Simulation::step() {
 void Simulation::advance_clock(double dt) {
   // A step that ends on an output time ends on it exactly (choose_dt shortened it to the gap).
   const double event = next_event_time();
-  t_ = (t_ + dt >= event) ? event : t_ + dt;
+  const double close = kSameEventTolerance * std::max(1.0, std::abs(event));
+  t_ = (t_ + dt >= event - close) ? event : t_ + dt;
   ++step_;
   last_dt_ = dt;
   dt_min_ = step_ == 1 ? dt : std::min(dt_min_, dt);

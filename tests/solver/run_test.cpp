@@ -153,6 +153,28 @@ TEST(Run, AMalformedSnapshotTimeListNamesItsEntry) {
   }
 }
 
+// Where the sample and snapshot grids meet, k·every and j·snapshot_every round a few ulps apart
+// (45 · 0.04 = 1.8 > 6 · 0.3): the step lands on both at once, with no step of 10⁻¹⁶ between.
+TEST(Run, OutputGridsThatMeetTakeNoStepOfAFewUlps) {
+  nlohmann::json j = test::taylor_green_case(0.05, 1.85, 0.001);
+  j["output"] = {{"every", 0.04}, {"snapshot_every", 0.3}};
+  ASSERT_NE(45 * 0.04, 6 * 0.3);  // the rounding this test is about
+  const fs::path out = test::fresh_dir("grids");
+  Simulation sim = make(j, out);
+  Recorder r;
+  RunControl control;
+  ASSERT_EQ(sim.run(r, control), RunOutcome::kFinished);
+  const double dt_max = r.summary.at("dt").at("max").get<double>();
+  EXPECT_GT(r.summary.at("dt").at("min").get<double>(), 1e-6 * dt_max);
+  // Every output time still has its sample and its snapshot: 0, 0.04, ..., 1.84 and the end;
+  // 0, 0.3, ..., 1.8 and the end.
+  EXPECT_EQ(r.samples.size(), 48u);
+  ASSERT_EQ(r.snapshots.size(), 8u);
+  EXPECT_EQ(r.snapshots[6].t, r.samples[45].t);
+  EXPECT_NEAR(r.snapshots[6].t, 1.8, 1e-12);
+  fs::remove_all(out);
+}
+
 TEST(Run, RestartFromACheckpointContinuesBitIdentically) {
   const fs::path out = test::fresh_dir("restart");
   fs::create_directories(out);

@@ -106,6 +106,7 @@ SchemeSpec read_scheme(JsonReader r) {
   const std::string weight = r.choice("shifting_weight", {"paper", "volume"}, "paper");
   s.shifting_volume = weight == "volume";
   s.shifting_correction = r.boolean("shifting_correction", s.shifting_correction);
+  s.shifting_peak_speed = r.choice("shifting_speed", {"peak", "reference"}, "peak") == "peak";
   s.wall_repulsion = r.boolean("wall_repulsion", s.wall_repulsion);
   s.body_repulsion = r.boolean("body_repulsion", s.body_repulsion);
   const std::string viscous =

@@ -95,6 +95,7 @@ double Simulation::choose_multirate_dt(std::size_t n_rows) {
     u2[level[i]] = std::max(u2[level[i]], uu);
     a2[level[i]] = std::max(a2[level[i]], aa);
   }
+  peak_speed_ = std::max(peak_speed_, std::sqrt(*std::max_element(u2.begin(), u2.end())));
   double dt = std::numeric_limits<double>::infinity();
   double amax = 0.0;
   for (int k = 0; k < count; ++k) {
@@ -217,7 +218,7 @@ void Simulation::advance_level(int k, double t, double dt, bool first_rates_read
     if (!finest) predict_finer(k, t + dt);
     ensure_neighbours(/*keep_order=*/true);
     ScopedTimer timer(times_, "shifting");
-    shifting_->apply(particles_, neighbours_, physics_, listed(l.rows), fields_, dt);
+    shifting_->apply(particles_, neighbours_, physics_, listed(l.rows), fields_, dt, peak_speed_);
   }
   if (!finest) {  // the finer levels step from where they were
     ScopedTimer timer(times_, "integration");

@@ -17,6 +17,7 @@ struct ShiftTask {
   const Physics& physics;
   const StageFields& fields;
   double dt;
+  double u_max;  // the U_max of the shift (shifting.hpp)
   const double* __restrict rho;
   const double* __restrict m;
   const double* __restrict vol;  // m / ρ, where the weight or the correction needs it
@@ -58,7 +59,7 @@ template <bool kCorrect, class Pairs>
     const double inv_w0 = 1.0 / own.w(dx_i);
     const double two_h = 2.0 * own.h;
     const double cfl = task.dt * physics.c0 / own.h;
-    const double scale = -params.scale * cfl * (params.u_max / physics.c0) * two_h * two_h;
+    const double scale = -params.scale * cfl * (task.u_max / physics.c0) * two_h * two_h;
     const double cap = params.cap * dx_i;
     const double rhoi = rho[i], ui = u[i], vi = v[i];
     double sx = 0, sy = 0;
@@ -178,7 +179,8 @@ double rows_of(const ShiftTask& task, const Pairs& pairs, const RowSet& rows, st
 }  // namespace
 
 double Shifting::apply(Particles& particles, const NeighbourSearch& neighbours,
-                       const Physics& physics, RowSet rows, const StageFields& fields, double dt) {
+                       const Physics& physics, RowSet rows, const StageFields& fields, double dt,
+                       double peak_speed) {
   // Indexed by row: a list's rows may lie anywhere among the particles.
   const std::size_t span = rows.list ? particles.size() : rows.count;
   for (auto& s : shift_) s.assign(span, 0.0);
@@ -200,6 +202,7 @@ double Shifting::apply(Particles& particles, const NeighbourSearch& neighbours,
                        physics,
                        fields,
                        dt,
+                       params_.peak_speed ? std::min(params_.u_max, peak_speed) : params_.u_max,
                        rho,
                        m,
                        volume_.data(),

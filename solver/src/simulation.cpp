@@ -70,6 +70,7 @@ Simulation::Simulation(Scene scene, RunOptions options)
     sp.weight =
         scene_.input.scheme.shifting_volume ? ShiftingWeight::kVolume : ShiftingWeight::kPaper;
     sp.correct = scene_.input.scheme.shifting_correction;
+    sp.peak_speed = scene_.input.scheme.shifting_peak_speed;
     shifting_.emplace(sp);
   }
   multirate_ = multirate_of(scene_);
@@ -243,6 +244,7 @@ double Simulation::choose_dt() {
     umax = std::max(umax, u2);
     amax = std::max(amax, a2);
   }
+  peak_speed_ = std::max(peak_speed_, std::sqrt(umax));
   // One Δt for all levels: the finest h sets it.
   last_limits_ = time_step_limits(scene_.input.scheme.cfl,
                                   physics_.levels.of_level(physics_.levels.finest()).h, physics_.c0,
@@ -331,7 +333,7 @@ void Simulation::step() {
   if (shifting_) {
     ensure_neighbours(/*keep_order=*/true);  // the last stage's normals stay aligned
     ScopedTimer timer(times_, "shifting");
-    shifting_->apply(particles_, neighbours_, physics_, n_rows, fields_, dt);
+    shifting_->apply(particles_, neighbours_, physics_, n_rows, fields_, dt, peak_speed_);
   }
   wrap_periodic(n_rows);
   after_step_synchronised();
@@ -701,6 +703,7 @@ CheckpointData Simulation::checkpoint() const {
   a.put("step", step_);
   a.put("last_dt", last_dt_);
   a.put("dt_min", dt_min_);
+  a.put("peak_speed", peak_speed_);
   a.put("dt_max", dt_max_);
   a.put("next_sample", next_sample_);
   a.put("next_snapshot", next_snapshot_);
@@ -762,6 +765,8 @@ void Simulation::restore(const CheckpointData& data) {
   step_ = a.integer("step");
   last_dt_ = a.scalar("last_dt");
   dt_min_ = a.scalar("dt_min");
+  // (A checkpoint from before the peak was kept: the reference speed, as the shift then had.)
+  peak_speed_ = a.has("peak_speed") ? a.scalar("peak_speed") : scene_.u_max;
   dt_max_ = a.scalar("dt_max");
   next_sample_ = a.integer("next_sample");
   next_snapshot_ = a.integer("next_snapshot");

@@ -1,12 +1,15 @@
 // A short still-water run (reference/hydrostatic.md): the shipped case
-// cases/hydrostatic.json (H/Δx = 40) over t √(g/H) = 6 instead of 50 stays still: the bottom
-// pressure within 1 % of ρ0 g H, max |u| / √(gH) below 5·10⁻³ and not growing after the first
-// acoustic transient, no particle lost or in a wall, mass exact, and free-surface flags on the
-// top layer only.
+// cases/hydrostatic.json (H/Δx = 40, the scheme's defaults, shifting on) over t √(g/H) = 6
+// instead of 50 stays still: the bottom pressure within 1 % of ρ0 g H, max |u| / √(gH) below
+// 5·10⁻³ and not growing after the first acoustic transient, no particle lost or in a wall, mass
+// exact, and free-surface flags on the top layer only. With the shift sized by the reference
+// speed instead of the flow's (scheme.shifting_speed), the water does not settle.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "sph/case.hpp"
 #include "sph/json_paths.hpp"
@@ -22,17 +25,34 @@ class Samples final : public Observer {
   std::vector<Sample> samples;
 };
 
-TEST(StillWater, ShortCoarseRunStaysStill) {
+constexpr double kDepth = 1.0, kGravity = 9.81, kDx = 0.025;
+
+// The shipped case to t = 2 (t √(g/H) = 6.3), with `overrides`.
+Simulation short_run(const std::vector<std::string>& overrides = {}) {
   std::ifstream in("cases/hydrostatic.json");
-  ASSERT_TRUE(in) << "run from the project root";
+  EXPECT_TRUE(in) << "run from the project root";
   nlohmann::json j = nlohmann::json::parse(in);
-  const double H = 1.0, g = 9.81, dx = 0.025;
-  apply_override(j, "end_time=2.0");  // t √(g/H) = 6.3
+  apply_override(j, "end_time=2.0");
   apply_override(j, "output.every=0.25");
+  for (const auto& o : overrides) apply_override(j, o);
   j.erase("probes");
   const Scene scene = make_scene(Case::from_json(j));
-  ASSERT_TRUE(scene.still_water);
-  Simulation sim = assemble(scene);
+  EXPECT_TRUE(scene.still_water);
+  return assemble(scene);
+}
+
+// The largest max |u| / √(gH) of the samples in (t0, t1].
+double largest_speed(const Samples& samples, double t0, double t1) {
+  double m = 0.0;
+  for (const auto& x : samples.samples) {
+    if (x.t > t0 && x.t <= t1) m = std::max(m, x.diagnostics.max_speed);
+  }
+  return m / std::sqrt(kGravity * kDepth);
+}
+
+TEST(StillWater, ShortCoarseRunStaysStill) {
+  const double H = kDepth, dx = kDx;
+  Simulation sim = short_run();
   double m0 = 0;
   for (std::size_t i = 0; i < sim.rows(); ++i) m0 += sim.particles().m[i];
 
@@ -46,12 +66,8 @@ TEST(StillWater, ShortCoarseRunStaysStill) {
   EXPECT_NEAR(s["diagnostics"]["mass"].get<double>(), m0, 1e-12 * m0);  // summed in another order
 
   // Not growing: the speeds of the second half stay below the largest of the first.
-  const double scale = std::sqrt(g * H);
-  double first_half = 0.0, second_half = 0.0;
-  for (const auto& x : samples.samples) {
-    double& m = x.t <= 1.0 ? first_half : second_half;
-    m = std::max(m, x.diagnostics.max_speed / scale);
-  }
+  const double first_half = largest_speed(samples, -1.0, 1.0);
+  const double second_half = largest_speed(samples, 1.0, 2.0);
   EXPECT_LT(second_half, 5e-3);
   EXPECT_LE(second_half, first_half);
 
@@ -66,6 +82,25 @@ TEST(StillWater, ShortCoarseRunStaysStill) {
   const double columns = 2.0 / dx;
   EXPECT_GE(static_cast<double>(flagged), 0.9 * columns);
   EXPECT_LE(static_cast<double>(flagged), columns + 2);
+}
+
+// The shift sized by the reference speed (√(gH) here) keeps rearranging the particles that the
+// start-up's corner waves disturbed, and the pressure's regularising part turns that into motion:
+// the speeds of the second half stay several times those of the shipped scheme, which sizes the
+// shift by the largest speed the flow has had (the start-up's, here a twentieth of √(gH)).
+TEST(StillWater, ShiftingSizedByTheReferenceSpeedKeepsTheWaterStirred) {
+  Samples sized_by_peak, sized_by_reference;
+  RunControl control;
+  Simulation peak = short_run();
+  ASSERT_EQ(peak.run(sized_by_peak, control), RunOutcome::kFinished);
+  Simulation reference = short_run({"scheme.shifting_speed=reference"});
+  ASSERT_EQ(reference.run(sized_by_reference, control), RunOutcome::kFinished);
+  const double calm = largest_speed(sized_by_peak, 1.0, 2.0);
+  const double stirred = largest_speed(sized_by_reference, 1.0, 2.0);
+  RecordProperty("second_half_speed_peak", std::to_string(calm));
+  RecordProperty("second_half_speed_reference", std::to_string(stirred));
+  EXPECT_GT(stirred, 5e-3);
+  EXPECT_GT(stirred, 2.0 * calm);
 }
 
 }  // namespace

@@ -11,6 +11,16 @@
 // different h, the sum is not zero on a perfect lattice, and the shift would push the particles
 // off it for ever. It is taken over the listed pairs, so a coarse particle's sum misses its
 // kernel's tail (q > 1 + h_j/h_i) on the fine side.
+// U_max (`scheme.shifting_speed`, default "peak") is the largest fluid speed the run has had so
+// far, at most the expected maximum that sized c0 (paper eq. 1). The shift undoes the disorder
+// that the flow's deformation makes, and that disorder outlives the motion that made it (a
+// decaying vortex still needs the full shift), so the peak rather than the present speed; but
+// water that has never moved has no disorder to undo. Sized by the expected maximum from the
+// start ("reference"), the shift keeps rearranging still water that a start-up wave disturbed, and
+// the pressure's regularising part turns each rearrangement into motion: max |u| / √(gH) about
+// 10⁻² instead of 10⁻³ (cases/hydrostatic.json). Sizing the shift by the flow's speed is Skillen
+// et al. 2013's choice (D = A h |u_i| Δt). With an impulsive start or a vortex the two are the
+// same step for step.
 // Options (case `scheme`): `shifting_scale` multiplies δr; `shifting_weight` "volume" takes V_j/2
 // for the paper's weight; `shifting_correction` moves u and ρ with the particle (below).
 #pragma once
@@ -35,6 +45,8 @@ struct ShiftingParams {
   double r = 0.2;
   int n = 4;
   double u_max = 1.0;  // the maximum expected velocity, as in paper eq. (1)
+  // U_max of the shift: the flow's largest speed so far, at most u_max (true), or u_max.
+  bool peak_speed = true;
   double cap = 0.2;    // in units of Δx
   double scale = 1.0;  // a factor on δr (studies)
   ShiftingWeight weight = ShiftingWeight::kPaper;
@@ -48,10 +60,10 @@ class Shifting {
   explicit Shifting(ShiftingParams params) : params_(params) {}
 
   // Computes δr for the fluid particles among rows [0, rows) (or the listed rows) after a step of
-  // length dt and moves them. Uses the flags and the free-surface normals in `fields`. Returns the
-  // largest |δr| / Δx applied.
+  // length dt and moves them; `peak_speed` is the largest fluid speed the run has had. Uses
+  // the flags and the free-surface normals in `fields`. Returns the largest |δr| / Δx applied.
   double apply(Particles& particles, const NeighbourSearch& neighbours, const Physics& physics,
-               RowSet rows, const StageFields& fields, double dt);
+               RowSet rows, const StageFields& fields, double dt, double peak_speed);
 
   const ShiftingParams& params() const { return params_; }
 

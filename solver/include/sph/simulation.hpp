@@ -191,6 +191,7 @@ class Simulation {
   double t_ = 0.0;
   std::int64_t step_ = 0;
   double last_dt_ = 0.0;
+  double peak_speed_ = 0.0;  // the largest fluid speed of the run so far, at a step's start
   double dt_min_ = 0.0;
   double dt_max_ = 0.0;
   TimeStepLimits last_limits_{};

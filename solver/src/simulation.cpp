@@ -70,7 +70,7 @@ Simulation::Simulation(Scene scene, RunOptions options)
     sp.weight =
         scene_.input.scheme.shifting_volume ? ShiftingWeight::kVolume : ShiftingWeight::kPaper;
     sp.correct = scene_.input.scheme.shifting_correction;
-    sp.peak_speed = scene_.input.scheme.shifting_peak_speed;
+    sp.by_peak_speed = scene_.input.scheme.shifting_peak_speed;
     shifting_.emplace(sp);
   }
   multirate_ = multirate_of(scene_);

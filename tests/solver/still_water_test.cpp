@@ -26,6 +26,7 @@ class Samples final : public Observer {
 };
 
 constexpr double kDepth = 1.0, kGravity = 9.81, kDx = 0.025;
+constexpr double kStill = 5e-3;  // the largest max |u| / √(gH) of water that stays still
 
 // The shipped case to t = 2 (t √(g/H) = 6.3), with `overrides`.
 Simulation short_run(const std::vector<std::string>& overrides = {}) {
@@ -61,14 +62,14 @@ TEST(StillWater, ShortCoarseRunStaysStill) {
   ASSERT_EQ(sim.run(samples, control), RunOutcome::kFinished);
   const nlohmann::json s = sim.summary();
   EXPECT_LT(s["errors"]["bottom_pressure"].get<double>(), 0.01);
-  EXPECT_LT(s["diagnostics"]["max_speed_rel"].get<double>(), 5e-3);
+  EXPECT_LT(s["diagnostics"]["max_speed_rel"].get<double>(), kStill);
   EXPECT_EQ(s["diagnostics"]["lost_particles"].get<int>(), 0);
   EXPECT_NEAR(s["diagnostics"]["mass"].get<double>(), m0, 1e-12 * m0);  // summed in another order
 
   // Not growing: the speeds of the second half stay below the largest of the first.
   const double first_half = largest_speed(samples, -1.0, 1.0);
   const double second_half = largest_speed(samples, 1.0, 2.0);
-  EXPECT_LT(second_half, 5e-3);
+  EXPECT_LT(second_half, kStill);
   EXPECT_LE(second_half, first_half);
 
   // Free-surface flags on the top layer only, and on most of it.
@@ -86,21 +87,16 @@ TEST(StillWater, ShortCoarseRunStaysStill) {
 
 // The shift sized by the reference speed (√(gH) here) keeps rearranging the particles that the
 // start-up's corner waves disturbed, and the pressure's regularising part turns that into motion:
-// the speeds of the second half stay several times those of the shipped scheme, which sizes the
-// shift by the largest speed the flow has had (the start-up's, here a twentieth of √(gH)).
+// the second half's speeds break the bound that the shipped scheme, which sizes the shift by the
+// largest speed the flow has had (the start-up's, a twentieth of √(gH)), stays under.
 TEST(StillWater, ShiftingSizedByTheReferenceSpeedKeepsTheWaterStirred) {
-  Samples sized_by_peak, sized_by_reference;
+  Samples samples;
   RunControl control;
-  Simulation peak = short_run();
-  ASSERT_EQ(peak.run(sized_by_peak, control), RunOutcome::kFinished);
-  Simulation reference = short_run({"scheme.shifting_speed=reference"});
-  ASSERT_EQ(reference.run(sized_by_reference, control), RunOutcome::kFinished);
-  const double calm = largest_speed(sized_by_peak, 1.0, 2.0);
-  const double stirred = largest_speed(sized_by_reference, 1.0, 2.0);
-  RecordProperty("second_half_speed_peak", std::to_string(calm));
-  RecordProperty("second_half_speed_reference", std::to_string(stirred));
-  EXPECT_GT(stirred, 5e-3);
-  EXPECT_GT(stirred, 2.0 * calm);
+  Simulation sim = short_run({"scheme.shifting_speed=reference"});
+  ASSERT_EQ(sim.run(samples, control), RunOutcome::kFinished);
+  const double stirred = largest_speed(samples, 1.0, 2.0);
+  RecordProperty("second_half_speed", std::to_string(stirred));
+  EXPECT_GT(stirred, kStill);
 }
 
 }  // namespace

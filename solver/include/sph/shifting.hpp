@@ -19,8 +19,8 @@
 // start ("reference"), the shift keeps rearranging still water that a start-up wave disturbed, and
 // the pressure's regularising part turns each rearrangement into motion: max |u| / √(gH) about
 // 10⁻² instead of 10⁻³ (cases/hydrostatic.json). Sizing the shift by the flow's speed is Skillen
-// et al. 2013's choice (D = A h |u_i| Δt). With an impulsive start or a vortex the two are the
-// same step for step.
+// et al. 2013's choice (D = A h |u_i| Δt). With an impulsive start the two are the same step for
+// step; a vortex starts at its peak, which its particles sample to within their spacing.
 // Options (case `scheme`): `shifting_scale` multiplies δr; `shifting_weight` "volume" takes V_j/2
 // for the paper's weight; `shifting_correction` moves u and ρ with the particle (below).
 #pragma once
@@ -46,7 +46,7 @@ struct ShiftingParams {
   int n = 4;
   double u_max = 1.0;  // the maximum expected velocity, as in paper eq. (1)
   // U_max of the shift: the flow's largest speed so far, at most u_max (true), or u_max.
-  bool peak_speed = true;
+  bool by_peak_speed = true;
   double cap = 0.2;    // in units of Δx
   double scale = 1.0;  // a factor on δr (studies)
   ShiftingWeight weight = ShiftingWeight::kPaper;

@@ -107,6 +107,7 @@ SchemeSpec read_scheme(JsonReader r) {
   s.shifting_volume = weight == "volume";
   s.shifting_correction = r.boolean("shifting_correction", s.shifting_correction);
   s.shifting_peak_speed = r.choice("shifting_speed", {"peak", "reference"}, "peak") == "peak";
+  s.empty_dry_ghosts = r.choice("dry_ghosts", {"empty", "full"}, "empty") == "empty";
   s.wall_repulsion = r.boolean("wall_repulsion", s.wall_repulsion);
   s.body_repulsion = r.boolean("body_repulsion", s.body_repulsion);
   const std::string viscous =

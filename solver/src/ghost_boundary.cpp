@@ -15,6 +15,12 @@ namespace {
 // Below this Shepard sum Σ W V the interpolation point has no fluid around it (a dry wall).
 constexpr double kDryShepard = 1e-9;
 
+// 0 up to lo, 1 from hi, and C¹ between.
+inline double smooth_ramp(double x, double lo, double hi) {
+  const double s = std::clamp((x - lo) / (hi - lo), 0.0, 1.0);
+  return s * s * (3.0 - 2.0 * s);
+}
+
 }  // namespace
 
 std::vector<GhostPoint> ghost_lattice(const Solid& solid,
@@ -194,6 +200,8 @@ void GhostBoundary::update_ghosts(StageContext& ctx) {
   const std::size_t first = ctx.rows + offset_;
   const std::size_t na = active_.size();
   const double inv_half_wet = 1.0 / params_.wet_shepard;
+  const double air = params_.air_shepard, full_wet = params_.wet_shepard;
+  const bool empty_dry = params_.empty_dry_ghosts;
 
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < na; ++a) {
@@ -226,7 +234,8 @@ void GhostBoundary::update_ghosts(StageContext& ctx) {
     double vol_i = cell;
     // How wet the mirror point is: its Shepard sum against that of a full support
     // (ghost_boundary.hpp).
-    const double wet = std::min(1.0, mom.a00 * inv_half_wet / gp.full_shepard);
+    const double share = mom.a00 / gp.full_shepard;
+    const double wet = std::min(1.0, share * inv_half_wet);
     if (mom.a00 > kDryShepard) {
       const MlsSystem sys(mom);
       if (sys.well_posed(min_det)) {
@@ -255,7 +264,9 @@ void GhostBoundary::update_ghosts(StageContext& ctx) {
     // neighbourhood as the fluid alone tiles the interior: with a volume of its own (ρ0 Δx² / ρ_g,
     // say) the 2 p_i Σ ∇W V part of the pressure term would not vanish next to the wall, and
     // would pull the fluid into it. Kept within [1/2, 2] cells against a wild fit.
-    const double vol_g = std::clamp(vol_i, 0.5 * cell, 2.0 * cell);
+    // A ghost that mirrors air has no volume (header).
+    const double vol_g = std::clamp(vol_i, 0.5 * cell, 2.0 * cell) *
+                         (empty_dry ? smooth_ramp(share, air, full_wet) : 1.0);
     p.rho[g] = rho_g;
     p.m[g] = rho_g * vol_g;
     f.p[g] = ph.pressure(rho_g);
@@ -359,7 +370,11 @@ std::unique_ptr<GhostBoundary> make_wall_boundary(const Scene& scene) {
   const WendlandC2 kernel(scene.h);
   auto ghosts =
       ghost_lattice(*solid, solid->lattice_coordinates(scene.dx, kernel.support), kernel, scene.dx);
-  return std::make_unique<GhostBoundary>(std::move(ghosts), std::move(surfaces), std::move(solid));
+  GhostBoundaryParams params;
+  // Without a free surface no ghost mirrors air (ghost_boundary.hpp).
+  params.empty_dry_ghosts = scene.free_surface && scene.input.scheme.empty_dry_ghosts;
+  return std::make_unique<GhostBoundary>(std::move(ghosts), std::move(surfaces), std::move(solid),
+                                         params);
 }
 
 }  // namespace sph

@@ -105,6 +105,8 @@ const BadCase kBadCases[] = {
     {"tic not a boolean", [](json& j) { j["scheme"]["tic"] = "yes"; }, "/scheme/tic"},
     {"shifting speed that is no choice", [](json& j) { j["scheme"]["shifting_speed"] = "present"; },
      "/scheme/shifting_speed"},
+    {"dry ghosts that are no choice", [](json& j) { j["scheme"]["dry_ghosts"] = "half"; },
+     "/scheme/dry_ghosts"},
     {"h over dx too small", [](json& j) { j["scheme"]["h_over_dx"] = 0.5; }, "/scheme/h_over_dx"},
     {"output every zero", [](json& j) { j["output"]["every"] = 0; }, "/output/every"},
     {"missing output", [](json& j) { j.erase("output"); }, "/output"},

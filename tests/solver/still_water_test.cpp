@@ -1,8 +1,8 @@
 // A short still-water run (reference/hydrostatic.md): the shipped case
 // cases/hydrostatic.json (H/Δx = 40, the scheme's defaults, shifting on) over t √(g/H) = 6
 // instead of 50 stays still: the bottom pressure within 1 % of ρ0 g H, max |u| / √(gH) below
-// 5·10⁻³ and not growing after the first acoustic transient, no particle lost or in a wall, mass
-// exact, and free-surface flags on the top layer only. With the shift sized by the reference
+// 2·10⁻³ and not growing after the start-up's acoustic transient, no particle lost or in a wall,
+// mass exact, and free-surface flags on the top layer only. With the shift sized by the reference
 // speed instead of the flow's (scheme.shifting_speed), the water does not settle.
 #include <gtest/gtest.h>
 
@@ -26,7 +26,8 @@ class Samples final : public Observer {
 };
 
 constexpr double kDepth = 1.0, kGravity = 9.81, kDx = 0.025;
-constexpr double kStill = 5e-3;  // the largest max |u| / √(gH) of water that stays still
+constexpr double kStill = 2e-3;    // the largest max |u| / √(gH) of water that stays still
+constexpr double kStartUp = 5e-3;  // the same in the start-up's acoustic transient
 
 // The shipped case to t = 2 (t √(g/H) = 6.3), with `overrides`.
 Simulation short_run(const std::vector<std::string>& overrides = {}) {
@@ -85,10 +86,10 @@ TEST(StillWater, ShortCoarseRunStaysStill) {
   EXPECT_LE(static_cast<double>(flagged), columns + 2);
 }
 
-// The shift sized by the reference speed (√(gH) here) keeps rearranging the particles that the
-// start-up's corner waves disturbed, and the pressure's regularising part turns that into motion:
-// the second half's speeds break the bound that the shipped scheme, which sizes the shift by the
-// largest speed the flow has had (the start-up's, a twentieth of √(gH)), stays under.
+// The shift sized by the reference speed (√(gH) here) keeps rearranging the particles of water
+// that has never moved, and the pressure's regularising part turns that into motion: the second
+// half's speeds break the bound that the shipped scheme, which sizes the shift by the largest
+// speed the flow has had (the start-up's, under 3·10⁻³ √(gH)), stays under.
 TEST(StillWater, ShiftingSizedByTheReferenceSpeedKeepsTheWaterStirred) {
   Samples samples;
   RunControl control;
@@ -97,6 +98,27 @@ TEST(StillWater, ShiftingSizedByTheReferenceSpeedKeepsTheWaterStirred) {
   const double stirred = largest_speed(samples, 1.0, 2.0);
   RecordProperty("second_half_speed", std::to_string(stirred));
   EXPECT_GT(stirred, kStill);
+}
+
+// The wall ghosts above the waterline mirror air. Kept whole (scheme.dry_ghosts = "full"), they
+// push the water at each top corner away from the wall and down, and the corner particles throw
+// waves across the tank in the first tenth of a second; emptied (the default), they do not.
+TEST(StillWater, GhostsThatMirrorAirDoNotPushTheWaterAtTheWalls) {
+  const auto start_up = [](const std::vector<std::string>& overrides) {
+    Samples samples;
+    RunControl control;
+    std::vector<std::string> o = {"end_time=0.3", "output.every=0.025"};
+    o.insert(o.end(), overrides.begin(), overrides.end());
+    Simulation sim = short_run(o);
+    EXPECT_EQ(sim.run(samples, control), RunOutcome::kFinished);
+    return largest_speed(samples, 0.0, 0.3);
+  };
+  const double emptied = start_up({});
+  const double kept = start_up({"scheme.dry_ghosts=full"});
+  RecordProperty("start_up_speed", std::to_string(emptied));
+  RecordProperty("start_up_speed_full_ghosts", std::to_string(kept));
+  EXPECT_LT(emptied, kStartUp);
+  EXPECT_GT(kept, 4.0 * kStartUp);
 }
 
 }  // namespace

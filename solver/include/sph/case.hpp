@@ -82,7 +82,8 @@ struct SchemeSpec {
   bool shifting_volume = false;      // PST weight V_j/2 instead of the paper's m_j/(ρ_i + ρ_j)
   bool shifting_correction = false;  // Taylor-correct u and ρ of a shifted particle
   bool shifting_peak_speed =
-      true;  // the PST's U_max: the peak fluid speed so far, or the reference
+      true;                      // the PST's U_max: the peak fluid speed so far, or the reference
+  bool empty_dry_ghosts = true;  // ghosts that mirror air have no volume (ghost_boundary.hpp)
   ViscousOperator viscous = ViscousOperator::kMonaghanGingold;
   double neighbour_skin = 0.25;  // Verlet skin, in dx (multi-rate: in each level's own dx)
   // Multi-rate: the skin in each level's own spacing (true) or in the finest spacing for every

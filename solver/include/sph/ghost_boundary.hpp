@@ -16,8 +16,7 @@
 //     fluid to fill everything outside the solid (GhostPoint::full_shepard), Γ_wet = 1/2: all
 //     of it when r_I lies on or below the free surface, fading out over a kernel support above
 //     it, so a dry floor does not push a surge front back with the weight of water that is not
-//     there. (The volume is not scaled: a wall of partly visible ghosts lets a thin film at a
-//     surge front fall through the floor.);
+//     there;
 //   density gradient (for the δ-SPH diffusion, which sees ghosts as neighbours): the gradient
 //     of that same field, ∇ρ_g = M ∇ρ_I + (I - M) ρ0 (f - a_w) / c0²;
 //   velocity seen by the continuity equation: the free-slip mirror, u_g = u_w + M (u_I - u_w);
@@ -30,7 +29,17 @@
 //     normal viscous stress on the wall. The total force on a body is the same either way (the
 //     pressure next to the wall takes up the difference), but with the plain ASM a cylinder at
 //     Re = 20 showed C_Dp/C_Dv = 0.9 against the literature's 1.5; with this one, 1.5.
-// The ghost's volume is the fluid's at r_I (the same fit), its mass ρ_g V_g.
+// The ghost's volume is the fluid's at r_I (the same fit), its mass ρ_g V_g. A ghost whose r_I is
+// air mirrors nothing, and has no volume: its volume is scaled by the smoothstep of Γ_I/Γ_full
+// from Γ_air = 0.35 (0) to Γ_wet = 1/2 (1). Kept whole, the ghosts above the waterline of a wall
+// push the fluid at the corner away from it and down: in still water (H/Δx = 40) the top corner
+// particles reached 4·10⁻² √(gH) in 0.1 s and threw waves across the tank, against 2.7·10⁻³
+// without them. The ramp ends below the 0.54 of a film one particle thick over a floor (r_I at
+// the film's own particles), so a surge front keeps its floor; r_I half a Δx above a deep free
+// surface has 0.31. The price: a front that runs into a wall sees the ghosts ahead of it fill
+// only as it arrives (Buchner's impact, 0.36 Δx a step, puts one particle back). Only in a scene
+// with a free surface: without one, no r_I is air, and a low share means fluid the fit does not
+// list (an open channel's inflow and outflow buffers).
 // Only the ghosts some fluid particle can see are computed: at each rebuild of the neighbour
 // list the module lists, per such ghost, the fluid particles around its interpolation point
 // (valid, like the Verlet list, until a particle has moved half the skin).
@@ -86,8 +95,12 @@ struct GhostBoundaryParams {
   // 0.027 on half of one, 0.0095 on a quarter), Shepard's below: a film has no spread across it.
   double mls_min_det = 0.005;
   // Γ_wet: the share of a full support's Shepard sum at r_I from which a ghost gets all of its
-  // pressure correction.
+  // pressure correction and all of its volume.
   double wet_shepard = 0.5;
+  // Γ_air: the share below which r_I is air and the ghost has no volume (header), where
+  // empty_dry_ghosts; false keeps every ghost's volume (scheme.dry_ghosts = "full").
+  double air_shepard = 0.35;
+  bool empty_dry_ghosts = true;
   // Whether fluid particles missing since the start count as lost (lost_particles); not in an
   // open channel, through which particles come and go.
   bool count_missing = true;

@@ -7,23 +7,53 @@
 // switched at a time (the starting lattice, the shifting off and scaled, its Taylor correction,
 // the viscous operator, the sound speed, the output interval), and the paper's plain scheme.
 // Writes DIR/taylor_green_study.csv and DIR/taylor_green_study.png (velocity L2 error against
-// L/Δx, one line per variant and Re), and prints the observed orders of convergence.
+// L/Δx, one line per variant and Re), and prints the observed orders of convergence. Its column
+// `smoothing_decay` is the decay error that the viscous operator's smoothing alone would give
+// (smoothing_decay() below), to set beside the measured one.
 #include <fmt/format.h>
 #include <omp.h>
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <string>
 #include <utility>
 
 #include "bench_case.hpp"
 #include "bench_table.hpp"
 #include "sph/case.hpp"
+#include "sph/kernel.hpp"
 #include "sph/plot.hpp"
 #include "sph/scene.hpp"
 #include "sph/simulation.hpp"
 
 namespace {
+
+// The decay error at the end time from the viscous operator's smoothing error alone. For a
+// Fourier mode of wavenumber k a radial kernel's continuum operator is -k²(1 - k²⟨r²⟩/c), with
+// c = 8 for Morris's and 12 for Monaghan–Gingold's on a divergence-free mode (Taylor expansion to
+// k⁴; README, Known limitations) and ⟨r²⟩ = ∫ r² W dA, integrated here from the kernel itself. The
+// vortex's mode (|k|² = 8π²/L²) then decays at ν k² (1 - k²⟨r²⟩/c) and max |u| is
+// exp(ν k² t k²⟨r²⟩/c) - 1 above the exact value at t.
+double smoothing_decay(const nlohmann::json& c) {
+  const double dx = c["dx"].get<double>();
+  const double h = c["scheme"].value("h_over_dx", 2.0) * dx;
+  const double length = c["domain"]["max"][0].get<double>() - c["domain"]["min"][0].get<double>();
+  const double nu = c["fluid"]["nu"].get<double>(), t = c["end_time"].get<double>();
+  const bool morris = c["scheme"].value("viscous", std::string("monaghan_gingold")) == "morris";
+  const sph::WendlandC2 w(h);
+  double moment = 0.0;  // ∫ r² W 2πr dr, midpoint rule
+  constexpr int kSteps = 2000;
+  const double dr = w.support / kSteps;
+  for (int k = 0; k < kSteps; ++k) {
+    const double r = (k + 0.5) * dr;
+    moment += r * r * w.w(r) * 2.0 * std::numbers::pi * r * dr;
+  }
+  const double k2 = 8.0 * std::numbers::pi * std::numbers::pi / (length * length);
+  const double deficit = k2 * moment / (morris ? 8.0 : 12.0);
+  return std::expm1(nu * k2 * t * deficit);
+}
 
 std::string module_shares(const nlohmann::json& s) {
   std::string out;
@@ -56,6 +86,7 @@ std::vector<Variant> study_variants() {
       {"shifting scale 4", {{"/scheme/shifting_scale", 4.0}}},
       {"no Taylor correction", {{"/scheme/shifting_correction", false}}},
       {"Monaghan-Gingold viscosity", {{"/scheme/viscous", "monaghan_gingold"}}},
+      {"h = 1.5 dx", {{"/scheme/h_over_dx", 1.5}}},
       {"c0 = 10 U", {{"/fluid/c0", 10.0}}},
       {"output every 0.01", {{"/output/every", 0.01}}},
       {"output every 0.2", {{"/output/every", 0.2}}},
@@ -64,8 +95,8 @@ std::vector<Variant> study_variants() {
 
 int run_study(const nlohmann::json& base, const std::vector<int>& resolutions, int threads,
               const std::string& out) {
-  sph::bench::Table table(
-      {"variant", "Re", "L/dx", "particles", "steps", "velocity_l2", "decay", "kinetic_energy"});
+  sph::bench::Table table({"variant", "Re", "L/dx", "particles", "steps", "velocity_l2", "decay",
+                           "smoothing_decay", "kinetic_energy"});
   sph::Figure plot{"Taylor–Green, t = 1: velocity L2 error against resolution",
                    "L/dx",
                    "log10 velocity L2 error",
@@ -85,6 +116,7 @@ int run_study(const nlohmann::json& base, const std::vector<int>& resolutions, i
             {v.name, fmt::format("{:g}", re), std::to_string(n),
              std::to_string(s["particles"].get<long>()), std::to_string(s["steps"].get<long>()),
              sph::bench::Table::number(e["velocity_l2"]), sph::bench::Table::number(e["decay"]),
+             sph::bench::Table::number(smoothing_decay(c)),
              sph::bench::Table::number(e["kinetic_energy"])});
         line.x.push_back(n);
         line.y.push_back(std::log10(e["velocity_l2"].get<double>()));

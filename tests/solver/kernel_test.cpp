@@ -1,10 +1,13 @@
-// Wendland C2: normalisation, support, the gradient against a finite difference, and the
-// first-order consistency Σ_j r_ji ⊗ ∇_i W_ij V_j = I on a lattice.
+// Wendland C2: normalisation, support, the gradient against a finite difference, the
+// first-order consistency Σ_j r_ji ⊗ ∇_i W_ij V_j = I on a lattice, and the smoothing error of
+// Morris's viscous operator on the Taylor–Green vortex's mode.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "sph/kernel.hpp"
+#include "sph/physics.hpp"
 
 namespace sph {
 namespace {
@@ -62,6 +65,48 @@ TEST(WendlandC2, RenormalisationMatrixIsIdentityOnALattice) {
   EXPECT_NEAR(bxy, 0.0, 1e-12);
   EXPECT_NEAR(gx, 0.0, 1e-12);
   EXPECT_NEAR(gy, 0.0, 1e-12);
+}
+
+// Morris's operator (physics.hpp, the momentum pass's own pair term) applied to the
+// Taylor–Green mode u = sin 2πx cos 2πy on a periodic lattice: L u = -λ u, and λ falls short of
+// |k|² = 8π² by the kernel's smoothing error, k²⟨r²⟩/8 with ⟨r²⟩ = ∫ r² W dA = 5h²/9 for the 2D
+// Wendland C2 (Taylor expansion of 2∫ (1 - cos k·r) F(r) dA to k⁴; README, Known limitations).
+// At h = 2Δx it is 0.88 % at L/Δx = 50 and 3.5 % at 25, second order in h: the vortex decays that
+// much too slowly whatever the rest of the scheme does.
+double morris_eigenvalue_deficit(int per_length) {
+  const double dx = 1.0 / per_length, k = 2.0 * std::numbers::pi;
+  const WendlandC2 w(2.0 * dx);
+  const double xi = 0.13, yi = 0.41;  // any point where u ≠ 0
+  const double ui = std::sin(k * xi) * std::cos(k * yi);
+  double ax = 0.0, ay = 0.0;
+  for (int a = -kReach; a <= kReach; ++a) {
+    for (int b = -kReach; b <= kReach; ++b) {
+      if (a == 0 && b == 0) continue;
+      const double rx = a * dx, ry = b * dx, r2 = rx * rx + ry * ry;
+      const double uj = std::sin(k * (xi + rx)) * std::cos(k * (yi + ry));
+      const double fv = w.f(std::sqrt(r2)) * dx * dx;
+      add_viscous_pair(true, uj - ui, 0.0, rx, ry, r2, -fv * rx, -fv * ry, fv, ax, ay);
+    }
+  }
+  const double laplacian = Physics::kViscousK * ax;  // μ L u = K μ Σ (pair term)
+  const double lambda = -laplacian / ui;
+  return 1.0 - lambda / (2.0 * k * k);
+}
+
+TEST(WendlandC2, MorrisOperatorFallsShortOnTheTaylorGreenModeByTheKernelsSecondMoment) {
+  const double k2 = 8.0 * std::numbers::pi * std::numbers::pi;
+  const auto predicted = [&](int n) {
+    const double h = 2.0 / n;
+    return k2 * (5.0 * h * h / 9.0) / 8.0;
+  };
+  const double d25 = morris_eigenvalue_deficit(25), d50 = morris_eigenvalue_deficit(50);
+  RecordProperty("deficit_25", std::to_string(d25));
+  RecordProperty("deficit_50", std::to_string(d50));
+  // The lattice sum adds a little of its own (0.08 % at h = 2Δx, whatever the resolution).
+  EXPECT_NEAR(d25, predicted(25), 0.12 * predicted(25));
+  EXPECT_NEAR(d50, predicted(50), 0.12 * predicted(50));
+  EXPECT_GT(d25 / d50, 3.5);  // second order
+  EXPECT_LT(d25 / d50, 4.2);
 }
 
 }  // namespace

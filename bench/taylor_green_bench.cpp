@@ -33,7 +33,7 @@ namespace {
 // The decay error at the end time from the viscous operator's smoothing error alone. For a
 // Fourier mode of wavenumber k a radial kernel's continuum operator is -k²(1 - k²⟨r²⟩/c), with
 // c = 8 for Morris's and 12 for Monaghan–Gingold's on a divergence-free mode (Taylor expansion to
-// k⁴; README, Known limitations) and ⟨r²⟩ = ∫ r² W dA, integrated here from the kernel itself. The
+// k⁴; README, Known limitations) and ⟨r²⟩ = ∫ r² W dA (WendlandC2::second_moment). The
 // vortex's mode (|k|² = 8π²/L²) then decays at ν k² (1 - k²⟨r²⟩/c) and max |u| is
 // exp(ν k² t k²⟨r²⟩/c) - 1 above the exact value at t.
 double smoothing_decay(const nlohmann::json& c) {
@@ -42,14 +42,7 @@ double smoothing_decay(const nlohmann::json& c) {
   const double length = c["domain"]["max"][0].get<double>() - c["domain"]["min"][0].get<double>();
   const double nu = c["fluid"]["nu"].get<double>(), t = c["end_time"].get<double>();
   const bool morris = c["scheme"].value("viscous", std::string("monaghan_gingold")) == "morris";
-  const sph::WendlandC2 w(h);
-  double moment = 0.0;  // ∫ r² W 2πr dr, midpoint rule
-  constexpr int kSteps = 2000;
-  const double dr = w.support / kSteps;
-  for (int k = 0; k < kSteps; ++k) {
-    const double r = (k + 0.5) * dr;
-    moment += r * r * w.w(r) * 2.0 * std::numbers::pi * r * dr;
-  }
+  const double moment = sph::WendlandC2(h).second_moment();
   const double k2 = 8.0 * std::numbers::pi * std::numbers::pi / (length * length);
   const double deficit = k2 * moment / (morris ? 8.0 : 12.0);
   return std::expm1(nu * k2 * t * deficit);

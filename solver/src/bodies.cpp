@@ -408,13 +408,8 @@ std::unique_ptr<GhostBoundary> make_ghost_boundary(const Scene& scene, Bodies* b
     }
     first_ghost.push_back(ghosts.size());
   }
-  GhostBoundaryParams params;
-  // Particles come and go through an open channel: a fluid count below the initial one is no loss.
-  params.count_missing = !scene.open_channel;
-  // Without a free surface no ghost mirrors air (ghost_boundary.hpp).
-  params.empty_dry_ghosts = scene.free_surface && scene.input.scheme.empty_dry_ghosts;
-  auto boundary =
-      std::make_unique<GhostBoundary>(std::move(ghosts), std::move(surfaces), solids, params);
+  auto boundary = std::make_unique<GhostBoundary>(std::move(ghosts), std::move(surfaces), solids,
+                                                  ghost_boundary_params(scene));
   if (bodies) bodies->attach(*boundary, std::move(first_ghost), first_surface);
   return boundary;
 }

@@ -361,6 +361,15 @@ void GhostBoundary::load(const Archive& a) {
   reflections_ = a.integer("reflections");
 }
 
+GhostBoundaryParams ghost_boundary_params(const Scene& scene) {
+  GhostBoundaryParams params;
+  // Particles come and go through an open channel: a fluid count below the initial one is no loss.
+  params.count_missing = !scene.open_channel;
+  // Without a free surface no ghost mirrors air (header).
+  params.empty_dry_ghosts = scene.free_surface && scene.input.scheme.empty_dry_ghosts;
+  return params;
+}
+
 std::unique_ptr<GhostBoundary> make_wall_boundary(const Scene& scene) {
   const auto& walls = scene.input.walls;
   auto solid = std::make_shared<TankWalls>(scene.domain, walls);
@@ -370,11 +379,8 @@ std::unique_ptr<GhostBoundary> make_wall_boundary(const Scene& scene) {
   const WendlandC2 kernel(scene.h);
   auto ghosts =
       ghost_lattice(*solid, solid->lattice_coordinates(scene.dx, kernel.support), kernel, scene.dx);
-  GhostBoundaryParams params;
-  // Without a free surface no ghost mirrors air (ghost_boundary.hpp).
-  params.empty_dry_ghosts = scene.free_surface && scene.input.scheme.empty_dry_ghosts;
   return std::make_unique<GhostBoundary>(std::move(ghosts), std::move(surfaces), std::move(solid),
-                                         params);
+                                         ghost_boundary_params(scene));
 }
 
 }  // namespace sph

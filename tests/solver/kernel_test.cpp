@@ -67,12 +67,24 @@ TEST(WendlandC2, RenormalisationMatrixIsIdentityOnALattice) {
   EXPECT_NEAR(gy, 0.0, 1e-12);
 }
 
+TEST(WendlandC2, SecondMomentMatchesALatticeSum) {
+  const WendlandC2 w(2.0 * kDx);
+  double sum = 0.0;
+  for (int i = -kReach; i <= kReach; ++i) {
+    for (int j = -kReach; j <= kReach; ++j) {
+      const double r2 = (i * i + j * j) * kDx * kDx;
+      sum += r2 * w.w(std::sqrt(r2)) * kDx * kDx;
+    }
+  }
+  EXPECT_NEAR(sum, w.second_moment(), 2e-3 * w.second_moment());
+}
+
 // Morris's operator (physics.hpp, the momentum pass's own pair term) applied to the
 // Taylor–Green mode u = sin 2πx cos 2πy on a periodic lattice: L u = -λ u, and λ falls short of
-// |k|² = 8π² by the kernel's smoothing error, k²⟨r²⟩/8 with ⟨r²⟩ = ∫ r² W dA = 5h²/9 for the 2D
-// Wendland C2 (Taylor expansion of 2∫ (1 - cos k·r) F(r) dA to k⁴; README, Known limitations).
-// At h = 2Δx it is 0.88 % at L/Δx = 50 and 3.5 % at 25, second order in h: the vortex decays that
-// much too slowly whatever the rest of the scheme does.
+// |k|² = 8π² by the kernel's smoothing error, k²⟨r²⟩/8 with ⟨r²⟩ = ∫ r² W dA
+// (WendlandC2::second_moment) (Taylor expansion of 2∫ (1 - cos k·r) F(r) dA to k⁴; README, Known
+// limitations). At h = 2Δx it is 0.88 % at L/Δx = 50 and 3.5 % at 25, second order in h: the vortex
+// decays that much too slowly whatever the rest of the scheme does.
 double morris_eigenvalue_deficit(int per_length) {
   const double dx = 1.0 / per_length, k = 2.0 * std::numbers::pi;
   const WendlandC2 w(2.0 * dx);
@@ -95,10 +107,7 @@ double morris_eigenvalue_deficit(int per_length) {
 
 TEST(WendlandC2, MorrisOperatorFallsShortOnTheTaylorGreenModeByTheKernelsSecondMoment) {
   const double k2 = 8.0 * std::numbers::pi * std::numbers::pi;
-  const auto predicted = [&](int n) {
-    const double h = 2.0 / n;
-    return k2 * (5.0 * h * h / 9.0) / 8.0;
-  };
+  const auto predicted = [&](int n) { return k2 * WendlandC2(2.0 / n).second_moment() / 8.0; };
   const double d25 = morris_eigenvalue_deficit(25), d50 = morris_eigenvalue_deficit(50);
   RecordProperty("deficit_25", std::to_string(d25));
   RecordProperty("deficit_50", std::to_string(d50));

@@ -184,6 +184,9 @@ class GhostBoundary final : public Module {
   std::int64_t reflections_ = 0;
 };
 
+// The parameters a scene asks of its ghosts (walls and bodies alike).
+GhostBoundaryParams ghost_boundary_params(const Scene& scene);
+
 // The ghosts of the scene's walls (the case's `walls`), on the lattice of the fluid.
 std::unique_ptr<GhostBoundary> make_wall_boundary(const Scene& scene);
 

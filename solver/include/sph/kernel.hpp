@@ -51,6 +51,10 @@ struct WendlandC2 {
   // dW/dr = F(r) r = -35/(4 pi h^3) q (1 - q/2)^3.
   double dw(double r) const { return f(r) * r; }
 
+  // ⟨r²⟩ = ∫ r² W dA = 5h²/9: the kernel's second moment, which sets the smoothing error of its
+  // operators (∇² of Morris: -k²(1 - k²⟨r²⟩/8) on a Fourier mode; README, Known limitations).
+  double second_moment() const { return 5.0 / 9.0 * h * h; }
+
   // F(r) = (dW/dr)/r; zero outside the support.
   double f(double r) const {
     const double q = r * inv_h;

@@ -167,6 +167,7 @@ Scene make_scene(const Case& c) {
   }
   // Paper eq. (1): c0 >= 10 max(U_max, sqrt(p_max / rho0)).
   s.c0 = c.fluid.c0.value_or(10.0 * std::max(s.u_max, std::sqrt(s.p_max / c.fluid.rho0)));
+  if (s.still_water) s.still_water->c0 = s.c0;
   return s;
 }
 

@@ -7,7 +7,7 @@
 namespace sph {
 
 void StillWaterErrors::add_to_sample(const StageContext& ctx, Sample& sample) {
-  const double scale = exact_.pressure(exact_.floor + 0.0);  // ρ0 g H
+  const double scale = exact_.pressure(exact_.floor);  // ρ0 g H (1 + g H / (2 c0²)) (scene.hpp)
   const Vec bottom(0.5 * (exact_.x_min + exact_.x_max), exact_.floor);
   const double pb = interpolate_pressure(ctx.particles, ctx.neighbours, ctx.physics, bottom);
   sample.errors["bottom_pressure"] = std::abs(pb - scale) / scale;

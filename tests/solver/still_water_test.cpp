@@ -1,6 +1,7 @@
 // A short still-water run (reference/hydrostatic.md): the shipped case
 // cases/hydrostatic.json (H/Δx = 40, the scheme's defaults, shifting on) over t √(g/H) = 6
-// instead of 50 stays still: the bottom pressure within 1 % of ρ0 g H, max |u| / √(gH) below
+// instead of 50 stays still: the bottom pressure within 0.5 % of the exact state's at every sample
+// (and the exact state's own error near 0), max |u| / √(gH) below
 // 2·10⁻³ and not growing after the start-up's acoustic transient, no particle lost or in a wall,
 // mass exact, and free-surface flags on the top layer only. With the shift sized by the reference
 // speed instead of the flow's (scheme.shifting_speed), the water does not settle.
@@ -26,8 +27,9 @@ class Samples final : public Observer {
 };
 
 constexpr double kDepth = 1.0, kGravity = 9.81, kDx = 0.025;
-constexpr double kStill = 2e-3;    // the largest max |u| / √(gH) of water that stays still
-constexpr double kStartUp = 5e-3;  // the same in the start-up's acoustic transient
+constexpr double kStill = 2e-3;           // the largest max |u| / √(gH) of water that stays still
+constexpr double kStartUp = 5e-3;         // the same in the start-up's acoustic transient
+constexpr double kBottomPressure = 5e-3;  // the largest bottom pressure error
 
 // The shipped case to t = 2 (t √(g/H) = 6.3), with `overrides`.
 Simulation short_run(const std::vector<std::string>& overrides = {}) {
@@ -52,6 +54,15 @@ double largest_speed(const Samples& samples, double t0, double t1) {
   return m / std::sqrt(kGravity * kDepth);
 }
 
+// The largest error `name` of the samples in (t0, t1].
+double largest_error(const Samples& samples, const std::string& name, double t0, double t1) {
+  double m = 0.0;
+  for (const auto& x : samples.samples) {
+    if (x.t > t0 && x.t <= t1) m = std::max(m, x.errors.at(name));
+  }
+  return m;
+}
+
 TEST(StillWater, ShortCoarseRunStaysStill) {
   const double H = kDepth, dx = kDx;
   Simulation sim = short_run();
@@ -62,7 +73,13 @@ TEST(StillWater, ShortCoarseRunStaysStill) {
   RunControl control;
   ASSERT_EQ(sim.run(samples, control), RunOutcome::kFinished);
   const nlohmann::json s = sim.summary();
-  EXPECT_LT(s["errors"]["bottom_pressure"].get<double>(), 0.01);
+  // The run starts from the exact state, which the errors measure against (scene.hpp): its
+  // bottom pressure error is the probe's alone, where against ρ0 g H it would be g H/(2 c0²)
+  // = 0.25 %. From then on, the largest is the bound.
+  ASSERT_FALSE(samples.samples.empty());
+  EXPECT_EQ(samples.samples.front().t, 0.0);
+  EXPECT_LT(samples.samples.front().errors.at("bottom_pressure"), 2e-4);
+  EXPECT_LT(largest_error(samples, "bottom_pressure", -1.0, 2.0), kBottomPressure);
   EXPECT_LT(s["diagnostics"]["max_speed_rel"].get<double>(), kStill);
   EXPECT_EQ(s["diagnostics"]["lost_particles"].get<int>(), 0);
   EXPECT_NEAR(s["diagnostics"]["mass"].get<double>(), m0, 1e-12 * m0);  // summed in another order

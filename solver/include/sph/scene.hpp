@@ -3,6 +3,8 @@
 // with only the modules the scene needs.
 #pragma once
 
+#include <cmath>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -22,7 +24,13 @@ struct Box {
 };
 
 // Still water of depth H on the floor of a tank, under gravity g along -y
-// (reference/hydrostatic.md): u = 0, p(y) = ρ0 g (floor + H - y).
+// (reference/hydrostatic.md): u = 0 and the hydrostatic state of the weakly compressible fluid,
+// dp/dy = -ρ g with ρ = ρ0 + p/c0², p(y) = ρ0 c0² (e^{g (floor + H - y)/c0²} - 1), the state
+// the run starts from (gravity.hpp). Its floor carries the weight of the water in the tank: the
+// fluid there is compressed, so a column of height H holds ρ0 H (1 + g H / (2 c0²)) per unit width,
+// and the floor's pressure is ρ0 g H (1 + g H / (2 c0²)), 0.25 % above the incompressible ρ0 g H
+// with the shipped case's c0 = 44 m/s (H = 1 m). Measured against ρ0 g H instead, the exact state
+// itself would show that 0.25 % as an error.
 struct StillWater {
   double depth = 0.0;  // H
   double floor = 0.0;  // y of the floor
@@ -30,7 +38,12 @@ struct StillWater {
   double x_max = 0.0;
   double g = 0.0;
   double rho0 = 0.0;
-  double pressure(double y) const { return rho0 * g * (floor + depth - y); }
+  double c0 = std::numeric_limits<double>::infinity();  // ∞: the incompressible ρ0 g (H - y)
+  double pressure(double y) const {
+    const double depth_here = floor + depth - y;
+    if (!std::isfinite(c0)) return rho0 * g * depth_here;
+    return rho0 * c0 * c0 * std::expm1(g * depth_here / (c0 * c0));
+  }
 };
 
 struct Scene {

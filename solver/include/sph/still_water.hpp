@@ -1,10 +1,12 @@
 // The errors of a still-water run against its exact state (Scene::still_water;
 // reference/hydrostatic.md), reported as module `still_water`, each output interval,
 // in Sample::errors (diagnostics.csv columns error_*, summary.json "errors"):
-//   bottom_pressure: |p_b - ρ0 g H| / (ρ0 g H), p_b the pressure interpolated on the floor at
-//     the middle of the tank (probes.hpp: the MLS fit of the fluid, exact for a linear field);
-//   pressure_profile: the root mean square over the fluid particles of
-//     (p_i - ρ0 g (H - y_i)) / (ρ0 g H), which is small only if the profile is linear.
+//   bottom_pressure: |p_b - p(0)| / p(0), p_b the pressure interpolated on the floor at the
+//     middle of the tank (probes.hpp: the MLS fit of the fluid, exact for a linear field), p(y)
+//     the exact state of the weakly compressible fluid (scene.hpp), p(0) the weight of the water
+//     per unit width of floor;
+//   pressure_profile: the root mean square over the fluid particles of (p_i - p(y_i)) / p(0),
+//     which is small only if the profile is the hydrostatic one.
 #pragma once
 
 #include "sph/module.hpp"

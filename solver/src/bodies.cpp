@@ -261,21 +261,26 @@ void Bodies::initialise(Particles& particles, const Scene& scene, const Physics&
   // moving (a lattice cut by a curved surface has particles at any distance from it).
   const double reach = scene.input.scheme.body_repulsion ? kRepulsionReach * scene.dx : 0.0;
   std::vector<std::uint8_t> keep(particles.size(), 1);
-  std::size_t removed = 0;
+  std::size_t inside = 0, near = 0;
   for (std::size_t i = 0; i < particles.size(); ++i) {
     if (particles.kind[i] != Kind::kFluid) continue;
     const Vec x = particles.position(i);
     const double margin = reach / static_cast<double>(1 << particles.level[i]);
     for (const auto& g : geometry_) {
-      if (margin > 0 ? g->near_box(x, margin) && g->signed_distance(x) < margin : g->inside(x)) {
-        keep[i] = 0;
-        ++removed;
-        break;
+      if (g->inside(x)) {
+        ++inside;
+      } else if (margin > 0 && g->near_box(x, margin) && g->signed_distance(x) < margin) {
+        ++near;
+      } else {
+        continue;
       }
+      keep[i] = 0;
+      break;
     }
   }
-  if (removed > 0) particles.compact(keep);
-  removed_ += removed;
+  if (inside + near > 0) particles.compact(keep);
+  removed_inside_ += inside;
+  removed_near_ += near;
 }
 
 void Bodies::attach(GhostBoundary& ghosts, std::vector<std::size_t> first_ghost,
@@ -371,7 +376,8 @@ void Bodies::add_to_summary(nlohmann::json& summary) const {
       list.back()["area_drift_max"] = area_drift_max_[b];
     }
   }
-  summary["diagnostics"]["removed_inside_bodies"] = removed_;
+  summary["diagnostics"]["removed_inside_bodies"] = removed_inside_;
+  if (removed_near_ > 0) summary["diagnostics"]["removed_within_spring_reach"] = removed_near_;
 }
 
 std::unique_ptr<GhostBoundary> make_ghost_boundary(const Scene& scene, Bodies* bodies) {

@@ -65,9 +65,13 @@ void WallRepulsion::after_rates(StageContext& ctx) {
 }
 
 Vec WallRepulsion::body_acceleration(const BodyGeometry& body, const Vec& x, int level) const {
+  if (!body.near_box(x, r0_ / static_cast<double>(1 << level))) return Vec::Zero();
+  return body_spring(body, x, body.signed_distance(x), level);
+}
+
+Vec WallRepulsion::body_spring(const BodyGeometry& body, const Vec& x, double gap,
+                               int level) const {
   const double r0 = r0_ / static_cast<double>(1 << level);
-  if (!body.near_box(x, r0)) return Vec::Zero();
-  const double gap = body.signed_distance(x);
   if (gap >= r0) return Vec::Zero();
   return level_stiffness_[static_cast<std::size_t>(level)] * (r0 - std::max(gap, 0.0)) *
          body.nearest(x).normal;
@@ -119,7 +123,7 @@ void WallRepulsion::add_body_diagnostics(const Particles& p, std::size_t rows,
       body_nearest = std::min(body_nearest, gap / dx_i);
       if (gap >= kRepulsionReach * dx_i) continue;
       ++body_close;
-      force += p.m[i] * body_acceleration(body, x, p.level[i]);
+      force += p.m[i] * body_spring(body, x, gap, p.level[i]);
     }
   }
   body_closest_ = body_close;

@@ -136,7 +136,7 @@ TEST(OpenChannel, NonReflectingOutletLetsTheStartUpSoundOut) {
   EXPECT_LT(absorbing, 0.2 * reflecting);
 }
 
-void expect_no_force_at_rest(bool body_repulsion) {
+json expect_no_force_at_rest(bool body_repulsion) {
   // A closed box (walls all round), no inflow: nothing moves, so no force.
   json j = test::channel_case(0.1, 1.0, 20.0, -2.0, 3.0, 4.0);
   j.erase("inflow");
@@ -145,22 +145,34 @@ void expect_no_force_at_rest(bool body_repulsion) {
   j["scheme"]["body_repulsion"] = body_repulsion;
   Collector rec;
   const json s = run_case(j, rec);
-  ASSERT_FALSE(rec.samples.empty());
+  EXPECT_GT(rec.samples.size(), 1u);
   for (const Sample& sample : rec.samples) {
     if (sample.t == 0.0) continue;  // no interval yet, no coefficients
-    ASSERT_EQ(sample.bodies.size(), 1u) << "t = " << sample.t;
+    EXPECT_EQ(sample.bodies.size(), 1u) << "t = " << sample.t;
+    if (sample.bodies.size() != 1) break;
     EXPECT_LT(std::abs(sample.bodies[0].cd), 1e-6) << "t = " << sample.t;
     EXPECT_LT(std::abs(sample.bodies[0].cl), 1e-6) << "t = " << sample.t;
   }
   EXPECT_LT(s["diagnostics"]["max_speed"].get<double>(), 1e-6);
+  return s;
 }
 
-TEST(Forces, BodyAtRestInFluidAtRestFeelsNoForce) { expect_no_force_at_rest(false); }
+TEST(Forces, BodyAtRestInFluidAtRestFeelsNoForce) {
+  expect_no_force_at_rest(false);
+}
 
 // With the bodies' spring the lattice particles within its reach of the surface are removed at
 // the start; left there, the spring pushed them off and the fluid moved (max |u| 7·10⁻⁴, C_D
-// up to 5·10⁻³).
-TEST(Forces, BodyAtRestWithTheBodysSpringFeelsNoForce) { expect_no_force_at_rest(true); }
+// up to 5·10⁻³). They are counted apart from those inside the body.
+TEST(Forces, BodyAtRestWithTheBodysSpringFeelsNoForce) {
+  const json with = expect_no_force_at_rest(true);
+  const json without = expect_no_force_at_rest(false);
+  EXPECT_GT(without["diagnostics"]["removed_inside_bodies"].get<int>(), 0);
+  EXPECT_EQ(with["diagnostics"]["removed_inside_bodies"],
+            without["diagnostics"]["removed_inside_bodies"]);
+  EXPECT_GT(with["diagnostics"].value("removed_within_spring_reach", 0), 0);
+  EXPECT_FALSE(without["diagnostics"].contains("removed_within_spring_reach"));
+}
 
 TEST(Forces, ARefinedRunSamplesTheSurfacePressureAtItsSurfaceLevel) {
   // The cylinder of the test below in a band one level finer (D/Δx 20 at the body), to t = 2:

@@ -134,7 +134,8 @@ class Bodies final : public Module {
   std::vector<std::size_t> first_ghost_;
   std::size_t first_surface_ = 0;
   std::vector<GhostPoint> ghosts0_;  // the bodies' ghosts at their initial poses
-  std::size_t removed_ = 0;          // fluid particles removed from inside or next to the bodies
+  std::size_t removed_inside_ = 0;   // lattice particles removed from inside the bodies
+  std::size_t removed_near_ = 0;     // and from within the bodies' spring's reach (the start-up)
 };
 
 // The one ghost boundary of a scene with bodies or an open channel: the walls' ghosts on the

@@ -76,6 +76,8 @@ class WallRepulsion final : public Module {
                             std::vector<std::pair<std::string, double>>& out);
   void add_body_diagnostics(const Particles& p, std::size_t rows,
                             std::vector<std::pair<std::string, double>>& out);
+  // body_acceleration() for a particle whose signed distance `gap` from the body is known.
+  Vec body_spring(const BodyGeometry& body, const Vec& x, double gap, int level) const;
 
   // Per axis and side (low, high): the wall's coordinate, or NaN where that side has no wall.
   std::array<std::array<double, 2>, kDim> wall_{};

@@ -462,19 +462,24 @@ std::map<std::string, double> Simulation::exact_errors() const {
   if (!scene_.taylor_green) return e;
   const TaylorGreen& tg = *scene_.taylor_green;
   const std::size_t n_rows = rows();
-  double num = 0, den = 0, vmax = 0, ke = 0;
+  double num = 0, den = 0, vmax = 0, ke = 0, mode = 0, mode_norm = 0;
   for (std::size_t i = 0; i < n_rows; ++i) {
     if (particles_.kind[i] != Kind::kFluid) continue;
+    const double m = particles_.m[i];
     const Vec u = particles_.velocity(i);
     const Vec ue = tg.velocity(particles_.position(i), t_);
     num += (u - ue).squaredNorm();
     den += ue.squaredNorm();
     vmax = std::max(vmax, u.norm());
-    ke += 0.5 * particles_.m[i] * u.squaredNorm();
+    ke += 0.5 * m * u.squaredNorm();
+    mode += m * u.dot(ue);
+    mode_norm += m * ue.squaredNorm();
   }
   // Definitions of reference/taylor_green.md, at the particle positions.
   e["velocity_l2"] = den > 0 ? std::sqrt(num / den) : 0.0;
   e["decay"] = std::abs(vmax / tg.max_speed(t_) - 1.0);
+  // The vortex's amplitude as the projection of the velocity on its mode, relative to U e^{bt}.
+  if (mode_norm > 0) e["decay_mode"] = std::abs(mode / mode_norm - 1.0);
   if (initial_kinetic_energy_ > 0) {
     e["kinetic_energy"] =
         std::abs(ke / (initial_kinetic_energy_ * std::exp(2.0 * tg.decay_rate() * t_)) - 1.0);

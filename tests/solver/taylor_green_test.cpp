@@ -6,6 +6,7 @@
 
 #include <fstream>
 #include <utility>
+#include <vector>
 
 #include "sph/case.hpp"
 #include "sph/scene.hpp"
@@ -32,17 +33,25 @@ TEST(TaylorGreen, ShippedCaseAtFiftyParticlesPerLength) {
 
 // The decay error at L/Δx = 50, Re = 100, is under 0.5 % whatever the output interval: with
 // Morris's operator uncorrected it was 0.78-0.93 %, its kernel's smoothing error (kernel_test.cpp,
-// viscous_operator_test.cpp).
+// viscous_operator_test.cpp). The max over particles that `decay` takes moves with the particle
+// that happens to sit nearest the peak (0.31 % with output every 0.01, 0.13 % every 0.2); the
+// vortex's amplitude projected on its mode (`decay_mode`) is the same for both to 10⁻⁴.
 TEST(TaylorGreen, DecayErrorAtFiftyParticlesPerLengthIsUnderHalfAPercentForAnyOutputInterval) {
   nlohmann::json j = nlohmann::json::parse(std::ifstream("cases/taylor_green.json"));
   j["dx"] = 0.02;
   j["end_time"] = 1.0;
+  std::vector<double> modes;
   for (const double every : {0.01, 0.2}) {
     j["output"]["every"] = every;
-    const double decay = errors_at_end(j).at("decay");
+    const auto e = errors_at_end(j);
+    const double decay = e.at("decay"), mode = e.at("decay_mode");
     RecordProperty(fmt::format("decay_every_{}", every), std::to_string(decay));
+    RecordProperty(fmt::format("decay_mode_every_{}", every), std::to_string(mode));
     EXPECT_LT(decay, 0.005) << "output every " << every;
+    EXPECT_LT(mode, 0.005) << "output every " << every;
+    modes.push_back(mode);
   }
+  EXPECT_NEAR(modes[0], modes[1], 1e-4);
 }
 
 // The shipped case (a jittered start, Taylor-corrected shifting at twice the paper's strength,

@@ -80,6 +80,8 @@ TEST(StillWater, ShortCoarseRunStaysStill) {
   EXPECT_EQ(samples.samples.front().t, 0.0);
   EXPECT_LT(samples.samples.front().errors.at("bottom_pressure"), 2e-4);
   EXPECT_LT(largest_error(samples, "bottom_pressure", -1.0, 2.0), kBottomPressure);
+  EXPECT_EQ(s["errors"]["bottom_pressure_max"].get<double>(),
+            largest_error(samples, "bottom_pressure", -1.0, 2.0));
   EXPECT_LT(s["diagnostics"]["max_speed_rel"].get<double>(), kStill);
   EXPECT_EQ(s["diagnostics"]["lost_particles"].get<int>(), 0);
   EXPECT_NEAR(s["diagnostics"]["mass"].get<double>(), m0, 1e-12 * m0);  // summed in another order

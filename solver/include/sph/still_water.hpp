@@ -6,7 +6,9 @@
 //     the exact state of the weakly compressible fluid (scene.hpp), p(0) the weight of the water
 //     per unit width of floor;
 //   pressure_profile: the root mean square over the fluid particles of (p_i - p(y_i)) / p(0),
-//     which is small only if the profile is the hydrostatic one.
+//     which is small only if the profile is the hydrostatic one;
+//   bottom_pressure_max: the largest bottom_pressure of the samples so far (the whole run: it
+//     starts from the exact state, so there is no transient to leave out).
 #pragma once
 
 #include "sph/module.hpp"
@@ -18,9 +20,12 @@ class StillWaterErrors final : public Module {
   explicit StillWaterErrors(const StillWater& exact) : exact_(exact) {}
   std::string_view name() const override { return "still_water"; }
   void add_to_sample(const StageContext& ctx, Sample& sample) override;
+  void save(Archive& a) const override;
+  void load(const Archive& a) override;
 
  private:
   StillWater exact_;
+  double bottom_pressure_max_ = 0.0;
 };
 
 }  // namespace sph

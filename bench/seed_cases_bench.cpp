@@ -33,7 +33,6 @@
 #include <limits>
 #include <map>
 #include <optional>
-#include <regex>
 #include <sstream>
 
 #include "bench_case.hpp"
@@ -104,16 +103,16 @@ std::vector<double> column(const std::map<std::string, std::vector<double>>& col
   return it->second;
 }
 
-// The snapshots of a run folder, by time, from its XDMF index.
+// The snapshots of a run folder (its snapshots/*.h5), by time, each time from its own file.
 std::vector<std::pair<double, fs::path>> snapshots_of(const fs::path& run) {
-  std::ifstream in(run / "snapshots" / "snapshots.xmf");
-  const std::string xml((std::istreambuf_iterator<char>(in)), {});
-  const std::regex grid(R"re(<Grid Name="step(\d+)"[^>]*>\s*<Time Value="([^"]+)"/>)re");
   std::vector<std::pair<double, fs::path>> out;
-  for (std::sregex_iterator it(xml.begin(), xml.end(), grid), end; it != end; ++it) {
-    out.emplace_back(std::stod((*it)[2].str()),
-                     run / "snapshots" / sph::SnapshotWriter::file_name(std::stoi((*it)[1].str())));
+  const fs::path dir = run / "snapshots";
+  if (!fs::is_directory(dir)) return out;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".h5") continue;
+    out.emplace_back(sph::read_snapshot_time(entry.path()), entry.path());
   }
+  std::sort(out.begin(), out.end());
   return out;
 }
 

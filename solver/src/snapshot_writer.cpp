@@ -79,6 +79,15 @@ std::filesystem::path SnapshotWriter::write(int index, double t, std::int64_t st
   return path;
 }
 
+double read_snapshot_time(const std::filesystem::path& path) {
+  hdf5::Handle file = hdf5::open_file(path);
+  if (!hdf5::has_link(file.get(), kSnapshotGroup)) {
+    throw std::runtime_error(path.string() + ": has no /" + kSnapshotGroup + " group");
+  }
+  hdf5::Handle group = hdf5::open_group(file.get(), kSnapshotGroup);
+  return hdf5::read_double_attribute(group.get(), "Time");
+}
+
 SnapshotData read_snapshot(const std::filesystem::path& path) {
   hdf5::Handle file = hdf5::open_file(path);
   if (!hdf5::has_link(file.get(), kSnapshotGroup)) {

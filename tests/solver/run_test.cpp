@@ -91,6 +91,7 @@ TEST(Run, WritesSummaryDiagnosticsAndSnapshots) {
 
   const SnapshotData last = read_snapshot(out / "snapshots" / "000002.h5");
   EXPECT_DOUBLE_EQ(last.t, 0.4);
+  EXPECT_DOUBLE_EQ(read_snapshot_time(out / "snapshots" / "000002.h5"), 0.4);
   for (const char* f : {"x", "y", "z", "vx", "vy", "p", "rho", "m", "id", "kind", "flags"}) {
     ASSERT_TRUE(last.fields.contains(f)) << f;
     EXPECT_EQ(last.fields.at(f).size(), sim.particles().size()) << f;

@@ -37,6 +37,8 @@ struct SnapshotData {
   std::map<std::string, std::vector<double>> fields;  // all datasets, converted to double
 };
 SnapshotData read_snapshot(const std::filesystem::path& path);
+// The time of a snapshot, without reading its datasets.
+double read_snapshot_time(const std::filesystem::path& path);
 
 class SnapshotWriter {
  public:

@@ -33,6 +33,13 @@ SurfacePoint BodyGeometry::nearest(const Vec& x) const {
   return {position_ + rotation_ * l.point, rotation_ * l.normal};
 }
 
+bool BodyGeometry::thinner_than(const SurfacePoint& w, double depth, double step) const {
+  for (double s = step; s < depth; s += step) {
+    if (signed_distance(w.point - s * w.normal) > 0.0) return true;
+  }
+  return false;
+}
+
 std::vector<SurfacePoint> BodyGeometry::outline(double spacing) const {
   std::vector<SurfacePoint> out = local_outline(spacing);
   for (auto& s : out) {

@@ -110,6 +110,10 @@ SchemeSpec read_scheme(JsonReader r) {
   s.empty_dry_ghosts = r.choice("dry_ghosts", {"empty", "full"}, "empty") == "empty";
   s.wall_repulsion = r.boolean("wall_repulsion", s.wall_repulsion);
   s.body_repulsion = r.boolean("body_repulsion", s.body_repulsion);
+  s.body_repulsion_thin_only =
+      r.choice("body_repulsion_where", {"surface", "thin"}, "surface") == "thin";
+  r.require(s.body_repulsion || !s.body_repulsion_thin_only, "body_repulsion_where",
+            "\"thin\" needs body_repulsion = true");
   const std::string viscous =
       r.choice("viscous", {"monaghan_gingold", "morris", "morris_corrected"}, "monaghan_gingold");
   s.viscous = viscous == "morris"             ? ViscousOperator::kMorris

@@ -8,6 +8,8 @@
 
 #include "sph/archive.hpp"
 #include "sph/bodies.hpp"
+#include "sph/body_geometry.hpp"
+#include "sph/kernel.hpp"
 #include "sph/scene.hpp"
 #include "sph/stage_fields.hpp"
 
@@ -15,6 +17,8 @@ namespace sph {
 WallRepulsion::WallRepulsion(const Scene& scene, const Bodies* bodies)
     : r0_(kRepulsionReach * scene.dx),
       bodies_(bodies),
+      thin_only_(scene.input.scheme.body_repulsion_thin_only),
+      thin_depth_(2.0 * WendlandC2(scene.h).support),
       force_scale_(0.5 * scene.input.fluid.rho0 * scene.input.reference.velocity *
                    scene.input.reference.velocity * scene.input.reference.length) {
   const double h_finest = scene.h / static_cast<double>(1 << scene.finest_level);
@@ -71,10 +75,13 @@ Vec WallRepulsion::body_acceleration(const BodyGeometry& body, const Vec& x, int
 
 Vec WallRepulsion::body_spring(const BodyGeometry& body, const Vec& x, double gap,
                                int level) const {
-  const double r0 = r0_ / static_cast<double>(1 << level);
+  const double scale = 1.0 / static_cast<double>(1 << level);
+  const double r0 = r0_ * scale;
   if (gap >= r0) return Vec::Zero();
-  return level_stiffness_[static_cast<std::size_t>(level)] * (r0 - std::max(gap, 0.0)) *
-         body.nearest(x).normal;
+  const SurfacePoint w = body.nearest(x);
+  // Probed every Δx_k / 2 = 2 r0.
+  if (thin_only_ && !body.thinner_than(w, thin_depth_ * scale, 2.0 * r0)) return Vec::Zero();
+  return level_stiffness_[static_cast<std::size_t>(level)] * (r0 - std::max(gap, 0.0)) * w.normal;
 }
 
 void WallRepulsion::add_diagnostics(const StageContext& ctx,

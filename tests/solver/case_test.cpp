@@ -109,6 +109,14 @@ const BadCase kBadCases[] = {
      "/scheme/dry_ghosts"},
     {"viscous operator that is no choice", [](json& j) { j["scheme"]["viscous"] = "stokes"; },
      "/scheme/viscous"},
+    {"body spring's place that is no choice",
+     [](json& j) {
+       j["scheme"]["body_repulsion"] = true;
+       j["scheme"]["body_repulsion_where"] = "edges";
+     },
+     "/scheme/body_repulsion_where"},
+    {"body spring's place without the spring",
+     [](json& j) { j["scheme"]["body_repulsion_where"] = "thin"; }, "/scheme/body_repulsion_where"},
     {"corrected viscous operator beside a wall",
      [](json& j) {
        j["scheme"]["viscous"] = "morris_corrected";

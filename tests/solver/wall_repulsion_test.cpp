@@ -13,6 +13,7 @@
 #include "channel_cases.hpp"
 #include "sph/bodies.hpp"
 #include "sph/case.hpp"
+#include "sph/case_error.hpp"
 #include "sph/json_paths.hpp"
 #include "sph/scene.hpp"
 #include "sph/simulation.hpp"
@@ -106,6 +107,47 @@ TEST(WallRepulsion, PushesAParticleOffABodyAlongItsNormalWithinAQuarterSpacing) 
   // Inside the body (put back at the step's end): the full k r0, out through the nearest side.
   EXPECT_NEAR(r.du[3][1], -k * r0, 1e-9 * k * r0);
   EXPECT_NEAR(r.du[3][0], 0.0, 1e-9 * k * r0);
+}
+
+// With `body_repulsion_where: "thin"` the spring holds the fluid off a body only where it is
+// thinner than two kernel supports: by a NACA0010's trailing edge (chord 2, 0.023 thick at
+// x/c = 0.95, the supports 0.16), and not at x/c = 0.3 (0.2 thick), where the ghosts of the
+// two sides do not overlap.
+TEST(WallRepulsion, WhereThinHoldsTheFluidOffATrailingEdgeAndNotAThickSurface) {
+  const double dx = 0.02, r0 = dx / 4;
+  nlohmann::json j = test::channel_case(dx, 1.0, 100.0, -1.5, 1.5, 2.4);
+  j["bodies"] = {{{"name", "foil"},
+                  {"shape", "naca"},
+                  {"naca", "0010"},
+                  {"chord", 2.0},
+                  {"centre", {0.0, 0.0}},
+                  {"angle_of_attack", 0.0}}};
+  j["scheme"]["body_repulsion"] = true;
+  const Scene scene = make_scene(Case::from_json(j));
+  const Bodies bodies(scene);
+  const BodyGeometry& foil = bodies.geometry(0);
+  // Half the reach off the upper surface, above x/c = 0.95 and 0.3 (the chord spans [-1, 1]).
+  std::vector<Vec> at;
+  std::vector<Vec> normals;
+  for (const double x : {0.9, -0.4}) {
+    const SurfacePoint w = foil.nearest(Vec(x, 0.3));
+    at.push_back(w.point + 0.5 * r0 * w.normal);
+    normals.push_back(w.normal);
+  }
+  for (const bool thin : {false, true}) {
+    j["scheme"]["body_repulsion_where"] = thin ? "thin" : "surface";
+    const Repelled r = repelled(j, at, {0, 0});
+    const double k = r.stiffness;
+    EXPECT_NEAR((r.du[0] - k * 0.5 * r0 * normals[0]).norm(), 0.0, 1e-6 * k * r0) << thin;
+    if (thin) {
+      EXPECT_EQ(r.du[1], Vec::Zero());
+    } else {
+      EXPECT_NEAR((r.du[1] - k * 0.5 * r0 * normals[1]).norm(), 0.0, 1e-6 * k * r0);
+    }
+  }
+  j["scheme"]["body_repulsion"] = false;
+  j["scheme"]["body_repulsion_where"] = "thin";
+  EXPECT_THROW(make_scene(Case::from_json(j)), CaseError);
 }
 
 TEST(WallRepulsion, IsSofterOnTheCoarserLevelsOfAMultiRateRun) {

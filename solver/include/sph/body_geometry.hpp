@@ -43,6 +43,11 @@ class BodyGeometry : public Solid {
 
   double signed_distance(const Vec& x) const { return local_signed_distance(to_local(x)); }
   SurfacePoint nearest(const Vec& x) const;
+  // Whether the body is thinner than `depth` at the surface point w: a ray from w into the body
+  // along -n leaves it again within `depth` (probed every `step`). Where it is thinner than two
+  // kernel supports, the ghost layers of its two sides overlap, and a support next to it reaches
+  // through it to the other side's fluid (a trailing edge).
+  bool thinner_than(const SurfacePoint& w, double depth, double step) const;
   // Points about `spacing` apart along the surface, counter-clockwise, with their normals.
   std::vector<SurfacePoint> outline(double spacing) const;
   // The largest distance of a surface point from the reference point.

@@ -94,6 +94,9 @@ struct SchemeSpec {
   // The same spring on the bodies' surfaces: off by default, as it lowers the surface pressure
   // where the fluid presses on a body (wall_repulsion.hpp).
   bool body_repulsion = false;
+  // Only where a body is thinner than two kernel supports (`body_repulsion_where: "thin"`), and
+  // not where the fluid presses on a thick surface (wall_repulsion.hpp).
+  bool body_repulsion_thin_only = false;
   bool multirate = true;  // refined runs: level k steps at Δt_0 / 2^k (simulation.hpp)
   bool operator==(const SchemeSpec&) const = default;
 };

@@ -34,6 +34,12 @@
 // the test's 0.9, and the volume balance of the swimming profile in a closed box goes from
 // 0.2 % to 0.45 % (midline_motion_test.cpp). With it, the lattice particles within r0 of a
 // surface are removed at the start (bodies.hpp), or the spring would set a fluid at rest moving.
+// With `scheme.body_repulsion_where: "thin"` the spring acts only where the body is thinner than
+// two kernel supports along the inward normal (BodyGeometry::thinner_than): there the ghost
+// layers of its two sides overlap, no ghost can mirror both, and a support next to it reaches
+// through it to the other side's fluid. Every put-back of the shipped NACA to t U/c = 0.5 lay at
+// x/c 0.89-1, where the profile is 2.3 finest Δx thick or less (94 of them; 9 with the spring
+// there), and a thick surface, where the fluid presses on the body, keeps its pressure whole.
 // The put-back of a particle that still crosses a wall or a body (ghost_boundary.hpp) stays as
 // an alarm, `wall_reflections`.
 #pragma once
@@ -88,6 +94,8 @@ class WallRepulsion final : public Module {
   std::int64_t closest_ = 0;  // particles within r0 at the last sample
   double min_distance_ = std::numeric_limits<double>::infinity();  // smallest d / Δx_i sampled
   const Bodies* bodies_ = nullptr;
+  bool thin_only_ = false;    // scheme.body_repulsion_where = "thin"
+  double thin_depth_ = 0.0;   // of level 0: two kernel supports
   double force_scale_ = 1.0;  // ½ ρ0 U² L, for body_repulsion_cf
   std::int64_t body_closest_ = 0;
   double body_min_distance_ = std::numeric_limits<double>::infinity();

@@ -38,7 +38,7 @@
 // two kernel supports along the inward normal (BodyGeometry::thinner_than): there the ghost
 // layers of its two sides overlap, no ghost can mirror both, and a support next to it reaches
 // through it to the other side's fluid. Every put-back of the shipped NACA to t U/c = 0.5 lay at
-// x/c 0.89-1, where the profile is 2.3 finest Δx thick or less (94 of them; 9 with the spring
+// x/c 0.89-1, where the profile is 2.3 finest Δx thick or less (94 of them; 18 with the spring
 // there), and a thick surface, where the fluid presses on the body, keeps its pressure whole.
 // The put-back of a particle that still crosses a wall or a body (ghost_boundary.hpp) stays as
 // an alarm, `wall_reflections`.

@@ -297,7 +297,13 @@ void buchner(const Options& o) {
       o.out / "buchner_wall_pressure.csv",
       {"t_sqrt_g_over_H", "p_over_rho_g_H", "running_mean", "p1_over_rho_g_H", "p1_running_mean"});
   for (std::size_t k = 0; k < T.size(); ++k) csv.write_row({T[k], P[k], F[k], P1[k], F1[k]});
-  sph::Figure plot{"Dam break (Buchner 2002): pressure on the right wall at sensor P1 (y = 0.26 H)",
+  double y_p1 = std::nan("");
+  for (const auto& probe : base["probes"]) {
+    if (probe["name"] == "p_p1") y_p1 = probe["point"][1].get<double>();
+  }
+  sph::Figure plot{fmt::format("Dam break (Buchner 2002): pressure on the right wall at sensor P1 "
+                               "(y = {:.2f} H)",
+                               y_p1 / H),
                    "t sqrt(g/H)",
                    "p / (rho g H)",
                    {}};

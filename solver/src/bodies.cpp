@@ -260,8 +260,7 @@ void Bodies::initialise(Particles& particles, const Scene& scene, const Physics&
   // surface goes too: left there, the spring would push it off at t = 0 and set a fluid at rest
   // moving (a lattice cut by a curved surface has particles at any distance from it).
   const double reach = scene.input.scheme.body_repulsion ? kRepulsionReach * scene.dx : 0.0;
-  const bool thin_only = scene.input.scheme.body_repulsion_thin_only;
-  const double thin_depth = 2.0 * WendlandC2(scene.h).support;  // as the spring's (.hpp)
+  const BodySpringPlace place(scene);
   std::vector<std::uint8_t> keep(particles.size(), 1);
   std::size_t inside = 0, near = 0;
   for (std::size_t i = 0; i < particles.size(); ++i) {
@@ -272,8 +271,7 @@ void Bodies::initialise(Particles& particles, const Scene& scene, const Physics&
       if (g->inside(x)) {
         ++inside;
       } else if (margin > 0 && g->near_box(x, margin) && g->signed_distance(x) < margin &&
-                 (!thin_only ||
-                  g->thinner_than(g->nearest(x), thin_depth * margin / reach, 2.0 * margin))) {
+                 place.acts_at(*g, g->nearest(x), particles.level[i])) {
         ++near;
       } else {
         continue;

@@ -14,11 +14,22 @@
 #include "sph/stage_fields.hpp"
 
 namespace sph {
+
+BodySpringPlace::BodySpringPlace(const Scene& scene)
+    : thin_only(scene.input.scheme.body_repulsion_thin_only),
+      support(WendlandC2(scene.h).support),
+      dx(scene.dx) {}
+
+bool BodySpringPlace::acts_at(const BodyGeometry& body, const SurfacePoint& w, int level) const {
+  if (!thin_only) return true;
+  const double scale = 1.0 / static_cast<double>(1 << level);
+  return body.thinner_than(w, 2.0 * support * scale, 0.5 * dx * scale);
+}
+
 WallRepulsion::WallRepulsion(const Scene& scene, const Bodies* bodies)
     : r0_(kRepulsionReach * scene.dx),
       bodies_(bodies),
-      thin_only_(scene.input.scheme.body_repulsion_thin_only),
-      thin_depth_(2.0 * WendlandC2(scene.h).support),
+      place_(scene),
       force_scale_(0.5 * scene.input.fluid.rho0 * scene.input.reference.velocity *
                    scene.input.reference.velocity * scene.input.reference.length) {
   const double h_finest = scene.h / static_cast<double>(1 << scene.finest_level);
@@ -75,12 +86,10 @@ Vec WallRepulsion::body_acceleration(const BodyGeometry& body, const Vec& x, int
 
 Vec WallRepulsion::body_spring(const BodyGeometry& body, const Vec& x, double gap,
                                int level) const {
-  const double scale = 1.0 / static_cast<double>(1 << level);
-  const double r0 = r0_ * scale;
+  const double r0 = r0_ / static_cast<double>(1 << level);
   if (gap >= r0) return Vec::Zero();
   const SurfacePoint w = body.nearest(x);
-  // Probed every Δx_k / 2 = 2 r0.
-  if (thin_only_ && !body.thinner_than(w, thin_depth_ * scale, 2.0 * r0)) return Vec::Zero();
+  if (!place_.acts_at(body, w, level)) return Vec::Zero();
   return level_stiffness_[static_cast<std::size_t>(level)] * (r0 - std::max(gap, 0.0)) * w.normal;
 }
 

@@ -55,9 +55,23 @@ namespace sph {
 
 class Bodies;
 class BodyGeometry;
+struct Scene;
+struct SurfacePoint;
 
 // The spring's reach r0 in units of the particle's Δx.
 inline constexpr double kRepulsionReach = 0.25;
+
+// Where the bodies' spring acts: everywhere, or with `body_repulsion_where: "thin"` only where
+// the body is thinner than two kernel supports of the particle's level (probed every half Δx_k).
+// The spring and the start-up's removal of the lattice within its reach (bodies.hpp) both ask.
+struct BodySpringPlace {
+  explicit BodySpringPlace(const Scene& scene);
+  bool acts_at(const BodyGeometry& body, const SurfacePoint& w, int level) const;
+
+  bool thin_only = false;
+  double support = 0.0;  // the kernel support of level 0
+  double dx = 0.0;       // Δx of level 0
+};
 
 class WallRepulsion final : public Module {
  public:
@@ -94,8 +108,7 @@ class WallRepulsion final : public Module {
   std::int64_t closest_ = 0;  // particles within r0 at the last sample
   double min_distance_ = std::numeric_limits<double>::infinity();  // smallest d / Δx_i sampled
   const Bodies* bodies_ = nullptr;
-  bool thin_only_ = false;    // scheme.body_repulsion_where = "thin"
-  double thin_depth_ = 0.0;   // of level 0: two kernel supports
+  BodySpringPlace place_;
   double force_scale_ = 1.0;  // ½ ρ0 U² L, for body_repulsion_cf
   std::int64_t body_closest_ = 0;
   double body_min_distance_ = std::numeric_limits<double>::infinity();

@@ -255,17 +255,15 @@ ImpactFigures impact_figures(const std::vector<double>& T, const std::vector<dou
 // the wall swing between ±ρ c0 U); a running mean over Δ(t √(g/H)) = 0.1 shows the
 // hydrodynamic pressure.
 std::vector<double> running_mean(const std::vector<double>& T, const std::vector<double>& P) {
+  // T increases: the window [T_k - 0.05, T_k + 0.05] is the samples [lo, hi), whose ends only
+  // move forward, so the means cost O(N).
   std::vector<double> F(P.size(), 0.0);
+  std::size_t lo = 0, hi = 0;
+  double sum = 0.0;
   for (std::size_t k = 0; k < T.size(); ++k) {
-    double sum = 0;
-    int n = 0;
-    for (std::size_t q = 0; q < T.size(); ++q) {
-      if (std::abs(T[q] - T[k]) <= 0.05) {
-        sum += P[q];
-        ++n;
-      }
-    }
-    F[k] = sum / n;
+    while (hi < T.size() && T[hi] - T[k] <= 0.05) sum += P[hi++];
+    while (T[k] - T[lo] > 0.05) sum -= P[lo++];
+    F[k] = sum / static_cast<double>(hi - lo);
   }
   return F;
 }

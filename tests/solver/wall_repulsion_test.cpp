@@ -3,7 +3,8 @@
 // crosses the floor, and the put-back safeguard never fires; without it the tip of the surge
 // front sinks through the floor and is put back, so the test can fail. And the bodies' spring,
 // by hand on particles placed about a cylinder: its size, its direction, its reach, and its
-// stiffness per level under multi-rate steps.
+// stiffness per level under multi-rate steps; where it acts with "thin", and the start-up's
+// removal of the lattice within its reach.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -59,12 +60,8 @@ struct Repelled {
   double stiffness = 0.0;
 };
 
-Repelled repelled(const nlohmann::json& j, const std::vector<Vec>& at,
-                  const std::vector<int>& levels) {
-  const Scene scene = make_scene(Case::from_json(j));
-  const Physics physics = assemble(scene).physics();
-  Bodies bodies(scene);
-  WallRepulsion spring(scene, &bodies);
+// Fluid particles at `at`, with their levels.
+Particles fluid_at(const std::vector<Vec>& at, const std::vector<int>& levels) {
   Particles p;
   p.resize(at.size());
   for (std::size_t i = 0; i < at.size(); ++i) {
@@ -74,6 +71,16 @@ Repelled repelled(const nlohmann::json& j, const std::vector<Vec>& at,
     p.rho[i] = 1.0;
     for (int d = 0; d < kDim; ++d) p.r[static_cast<std::size_t>(d)][i] = at[i][d];
   }
+  return p;
+}
+
+Repelled repelled(const nlohmann::json& j, const std::vector<Vec>& at,
+                  const std::vector<int>& levels) {
+  const Scene scene = make_scene(Case::from_json(j));
+  const Physics physics = assemble(scene).physics();
+  Bodies bodies(scene);
+  WallRepulsion spring(scene, &bodies);
+  Particles p = fluid_at(at, levels);
   StageFields f;
   f.resize(p.size());
   const NeighbourSearch neighbours(scene.grid.min, scene.grid.max,
@@ -143,6 +150,16 @@ TEST(WallRepulsion, WhereThinHoldsTheFluidOffATrailingEdgeAndNotAThickSurface) {
       EXPECT_EQ(r.du[1], Vec::Zero());
     } else {
       EXPECT_NEAR((r.du[1] - k * 0.5 * r0 * normals[1]).norm(), 0.0, 1e-6 * k * r0);
+    }
+    // The start-up's removal of the lattice within the spring's reach asks the same rule: by
+    // the trailing edge the particle goes, at mid-chord only without "thin".
+    const Scene run_scene = make_scene(Case::from_json(j));
+    Bodies bodies_of_run(run_scene);
+    Particles lattice = fluid_at(at, {0, 0});
+    bodies_of_run.initialise(lattice, run_scene, assemble(run_scene).physics());
+    ASSERT_EQ(lattice.size(), thin ? 1u : 0u) << thin;
+    if (thin) {
+      EXPECT_EQ(lattice.position(0), at[1]);
     }
   }
   j["scheme"]["body_repulsion"] = false;

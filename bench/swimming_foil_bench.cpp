@@ -3,8 +3,9 @@
 //   fish_coefficients.csv/.png   C_D and C_L over the periods (fig. 10), and prints the mean C_D
 //                                over the whole periods after the ramps (negative: thrust), and
 //                                with --baseline the same for the profile held fixed (at a
-//                                coarse uniform resolution a fixed NACA0012 shows C_D < 0 too:
-//                                README, known limitations);
+//                                uniform L/dx = 50 a fixed NACA0012 showed C_D < 0 too, from
+//                                a nose below dx; refined at the body its drag is positive:
+//                                docs/validation.md, the swimming foil);
 //   fish_fxp.csv/.png            the pressure's share of the thrust along the upper and the
 //                                lower side at t/T = 0 of the last period, f_xp = C_p n_x against
 //                                x (fig. 11; n the outward normal, f_xp in units of ½ ρ U²);
@@ -66,6 +67,7 @@ Outline surface_at(const fs::path& csv, double t, double eps) {
   return o;
 }
 
+// dx: the coarsest spacing (the case's).
 void picture(const sph::SnapshotData& s, const std::string& field, double range, double dx,
              const std::string& title, const fs::path& png) {
   sph::bench::ParticlePicture p;
@@ -74,14 +76,19 @@ void picture(const sph::SnapshotData& s, const std::string& field, double range,
   const auto& x = s.fields.at("x");
   const auto& y = s.fields.at("y");
   const auto& v = s.fields.at(field);
+  const auto level = s.fields.find("level");
+  const auto active = s.fields.find("active");
   for (std::size_t k = 0; k < x.size(); ++k) {
     if (kind[k] != 0) continue;
+    // A passive parent (under its children) has no vorticity of its own (NaN in the snapshot).
+    if (active != s.fields.end() && active->second[k] == 0) continue;
     p.x.push_back(x[k]);
     p.y.push_back(y[k]);
     p.value.push_back(field == "p" ? 2.0 * v[k] : v[k]);  // C_p = 2 p / (ρ0 U²), ρ0 = U = 1
+    const double lev = level != s.fields.end() ? level->second[k] : 0.0;
+    p.radius.push_back(0.5 * dx / std::exp2(lev));  // each dot its level's Δx / 2
   }
   p.value_range = range;
-  p.dot_radius = 0.5 * dx;
   p.x0 = -0.75;
   p.x1 = 2.25;
   p.y0 = -0.75;
@@ -112,6 +119,10 @@ int main(int argc, char** argv) {
       throw std::runtime_error("the first body has no midline_wave motion");
     }
     const double period = body.chord / (body.motion.phase_speed * c.reference.velocity);
+    // The spacing at the body: the finest refinement level's (the case's dx without refinement).
+    int finest = 0;
+    for (const auto& region : c.refinement) finest = std::max(finest, region.level);
+    const double body_dx = c.dx / std::exp2(finest);
     fs::create_directories(out);
     const fs::path dir = fs::path(out) / "fish_run";
     fs::remove_all(dir);
@@ -144,10 +155,11 @@ int main(int argc, char** argv) {
       }
     }
     history.write_csv(fs::path(out) / "fish_coefficients.csv");
-    sph::Figure plot{fmt::format("Swimming NACA0012, Re = 5000, L/dx = {:g}", 1.0 / c.dx),
-                     "t / T",
-                     "coefficient",
-                     {}};
+    sph::Figure plot{
+        fmt::format("Swimming NACA0012, Re = 5000, L/dx = {:g} at the body", body.chord / body_dx),
+        "t / T",
+        "coefficient",
+        {}};
     std::vector<double> tt;
     for (double t : coef.t) tt.push_back(t / period);
     plot.series.push_back({"C_D", tt, coef.cd, false, std::array{0.1, 0.3, 0.8}});
@@ -226,15 +238,18 @@ int main(int argc, char** argv) {
       }
       if (count) fixed_cd = sph::bench::Table::number(sum / count);
     }
-    sph::bench::Table table({"L/dx", "particles", "periods_averaged", "mean_cd", "mean_cl",
-                             "mean_cd_fixed", "area_drift_max", "wall_reflections", "wall_s"});
-    table.add_row(
-        {sph::bench::Table::number(1.0 / c.dx), std::to_string(summary["particles"].get<long>()),
-         sph::bench::Table::number(periods), n ? sph::bench::Table::number(cd_sum / n) : "-",
-         n ? sph::bench::Table::number(cl_sum / n) : "-", fixed_cd,
-         sph::bench::Table::number(summary["bodies"][0].value("area_drift_max", 0.0)),
-         sph::bench::Table::number(summary["diagnostics"]["wall_reflections"]),
-         sph::bench::Table::number(summary["wall_s"])});
+    sph::bench::Table table({"L/dx", "L/dx_far", "particles", "periods_averaged", "mean_cd",
+                             "mean_cl", "mean_cd_fixed", "area_drift_max", "wall_reflections",
+                             "wall_s"});
+    table.add_row({sph::bench::Table::number(body.chord / body_dx),
+                   sph::bench::Table::number(body.chord / c.dx),
+                   std::to_string(summary["particles"].get<long>()),
+                   sph::bench::Table::number(periods),
+                   n ? sph::bench::Table::number(cd_sum / n) : "-",
+                   n ? sph::bench::Table::number(cl_sum / n) : "-", fixed_cd,
+                   sph::bench::Table::number(summary["bodies"][0].value("area_drift_max", 0.0)),
+                   sph::bench::Table::number(summary["diagnostics"]["wall_reflections"]),
+                   sph::bench::Table::number(summary["wall_s"])});
     table.print(fmt::format("Swimming NACA0012, Re = 5000, T = {:g}: mean over t in ({:g}, {:g}]",
                             period, from, to));
     table.write_csv(fs::path(out) / "fish_summary.csv");

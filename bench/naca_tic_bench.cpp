@@ -57,18 +57,8 @@ void picture(const fs::path& dir, const nlohmann::json& doc, const std::string& 
   const sph::SnapshotData s = sph::read_snapshot(last);
   sph::bench::ParticlePicture p;
   p.title = fmt::format("{}, t U/c = {:.1f}, vorticity in [-10, 10] U/c", title, s.t);
-  const auto& kind = s.fields.at("kind");
-  const auto& x = s.fields.at("x");
-  const auto& y = s.fields.at("y");
-  const auto& w = s.fields.at("vorticity");
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    if (kind[k] != 0) continue;  // fluid only: the body shows as a hole too
-    p.x.push_back(x[k]);
-    p.y.push_back(y[k]);
-    p.value.push_back(w[k]);
-  }
+  sph::bench::add_fluid(p, s, "vorticity", 1.0, doc["dx"].get<double>());  // the body: a hole
   p.value_range = 10.0;
-  p.dot_radius = 0.5 * doc["dx"].get<double>();
   p.x0 = doc["domain"]["min"][0];
   p.y0 = doc["domain"]["min"][1];
   p.x1 = doc["domain"]["max"][0];

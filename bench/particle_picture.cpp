@@ -7,7 +7,28 @@
 #include <memory>
 #include <stdexcept>
 
+#include "sph/snapshot_writer.hpp"
+
 namespace sph::bench {
+
+void add_fluid(ParticlePicture& picture, const SnapshotData& snapshot, const std::string& field,
+               double scale, double dx) {
+  const auto& kind = snapshot.fields.at("kind");
+  const auto& x = snapshot.fields.at("x");
+  const auto& y = snapshot.fields.at("y");
+  const auto& v = snapshot.fields.at(field);
+  const auto level = snapshot.fields.find("level");
+  const auto active = snapshot.fields.find("active");
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    if (kind[k] != 0) continue;
+    if (active != snapshot.fields.end() && active->second[k] == 0) continue;
+    picture.x.push_back(x[k]);
+    picture.y.push_back(y[k]);
+    picture.value.push_back(v[k] * scale);
+    const double lev = level != snapshot.fields.end() ? level->second[k] : 0.0;
+    picture.radius.push_back(0.5 * dx / std::exp2(lev));
+  }
+}
 
 namespace {
 

@@ -6,6 +6,10 @@
 #include <string>
 #include <vector>
 
+namespace sph {
+struct SnapshotData;
+}
+
 namespace sph::bench {
 
 struct ParticlePicture {
@@ -16,6 +20,12 @@ struct ParticlePicture {
   std::vector<double> radius;             // per particle, if set (a refined run's Δx_k / 2)
   double x0 = 0, x1 = 1, y0 = 0, y1 = 1;  // the window drawn
 };
+
+// Adds a snapshot's active fluid particles to the picture, each a dot its level's Δx / 2 wide
+// (dx: the coarsest spacing, the case's) coloured by field × scale. Bodies show as holes; a
+// passive parent, under its children, is left out (it has no vorticity of its own: NaN).
+void add_fluid(ParticlePicture& picture, const SnapshotData& snapshot, const std::string& field,
+               double scale, double dx);
 
 // Writes the picture, width pixels wide, the height following the window's aspect ratio.
 // Throws std::runtime_error when Cairo cannot write.

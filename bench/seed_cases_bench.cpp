@@ -130,24 +130,9 @@ sph::bench::ParticlePicture picture(const fs::path& snapshot, const json& doc, c
                                     const std::string& title) {
   const sph::SnapshotData s = sph::read_snapshot(snapshot);
   const double dx = doc["dx"].get<double>();
-  const auto& kind = s.fields.at("kind");
-  const auto& x = s.fields.at("x");
-  const auto& y = s.fields.at("y");
-  const auto& v = s.fields.at(field);
-  const auto level = s.fields.find("level");
-  const auto active = s.fields.find("active");
   sph::bench::ParticlePicture p;
   p.title = fmt::format("{}, t = {:.4g}", title, s.t);
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    if (kind[k] != 0) continue;  // fluid only: the body shows as a hole
-    // A passive parent (under its children) has no vorticity of its own (NaN in the snapshot).
-    if (active != s.fields.end() && active->second[k] == 0) continue;
-    p.x.push_back(x[k]);
-    p.y.push_back(y[k]);
-    p.value.push_back(v[k] * scale);
-    const double lev = level != s.fields.end() ? level->second[k] : 0.0;
-    p.radius.push_back(0.5 * dx / std::exp2(lev));
-  }
+  sph::bench::add_fluid(p, s, field, scale, dx);  // the body shows as a hole
   p.value_range = range;
   p.x0 = sc.x0;
   p.x1 = sc.x1;

@@ -72,22 +72,8 @@ void picture(const sph::SnapshotData& s, const std::string& field, double range,
              const std::string& title, const fs::path& png) {
   sph::bench::ParticlePicture p;
   p.title = title;
-  const auto& kind = s.fields.at("kind");
-  const auto& x = s.fields.at("x");
-  const auto& y = s.fields.at("y");
-  const auto& v = s.fields.at(field);
-  const auto level = s.fields.find("level");
-  const auto active = s.fields.find("active");
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    if (kind[k] != 0) continue;
-    // A passive parent (under its children) has no vorticity of its own (NaN in the snapshot).
-    if (active != s.fields.end() && active->second[k] == 0) continue;
-    p.x.push_back(x[k]);
-    p.y.push_back(y[k]);
-    p.value.push_back(field == "p" ? 2.0 * v[k] : v[k]);  // C_p = 2 p / (ρ0 U²), ρ0 = U = 1
-    const double lev = level != s.fields.end() ? level->second[k] : 0.0;
-    p.radius.push_back(0.5 * dx / std::exp2(lev));  // each dot its level's Δx / 2
-  }
+  // C_p = 2 p / (ρ0 U²), ρ0 = U = 1
+  sph::bench::add_fluid(p, s, field, field == "p" ? 2.0 : 1.0, dx);
   p.value_range = range;
   p.x0 = -0.75;
   p.x1 = 2.25;
@@ -119,17 +105,16 @@ int main(int argc, char** argv) {
       throw std::runtime_error("the first body has no midline_wave motion");
     }
     const double period = body.chord / (body.motion.phase_speed * c.reference.velocity);
-    // The spacing at the body: the finest refinement level's (the case's dx without refinement).
-    int finest = 0;
-    for (const auto& region : c.refinement) finest = std::max(finest, region.level);
-    const double body_dx = c.dx / std::exp2(finest);
+    const sph::Scene scene = sph::make_scene(c);
+    // The spacing at the body: the finest level's (the case's dx without refinement).
+    const double body_dx = c.dx / std::exp2(scene.finest_level);
     fs::create_directories(out);
     const fs::path dir = fs::path(out) / "fish_run";
     fs::remove_all(dir);
     sph::RunOptions o;
     o.out_dir = dir;
     o.threads = threads;
-    sph::Simulation sim = sph::assemble(sph::make_scene(c), o);
+    sph::Simulation sim = sph::assemble(scene, o);
     Coefficients coef;
     sph::RunControl control;
     sim.run(coef, control);

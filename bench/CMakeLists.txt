@@ -43,3 +43,8 @@ target_link_libraries(bench-swimming-foil PRIVATE sph_solver sph_bench sph_warni
 # early drag against Koumoutsakos & Leonard 1995, TIC on against off.
 add_executable(bench-seed-cases seed_cases_bench.cpp)
 target_link_libraries(bench-seed-cases PRIVATE sph_solver sph_bench sph_warnings CLI11::CLI11)
+
+# The bodies' ghost-pair force on prescribed pressure fields around a cylinder: where the sum
+# reads the pressure, and its error at the wall, against resolution.
+add_executable(bench-force-operator force_operator_bench.cpp)
+target_link_libraries(bench-force-operator PRIVATE sph_solver sph_bench sph_warnings CLI11::CLI11)

@@ -10,15 +10,17 @@
 // The linear and dipole fields bracket where the sum reads the pressure (a sum that read it at
 // R + δ would give 1 + δ/R and 1 - δ/R); the angular one is the sum's own error at the wall.
 // Each at D/Δx = 10, 20, 40, 80 (--resolutions), on the initial lattice and with the fluid
-// around the body packed (initial.packing, as the shipped cylinders are).
+// around the body packed (initial.packing of cases/cylinder_re100_apr.json).
 // Prints the table and writes DIR/force_operator.csv. About 10 s on two cores.
 // Run from the project root: bench-force-operator [--out DIR] [--threads N] [--resolutions ...]
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include <array>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "bench_case.hpp"
 #include "bench_table.hpp"
 #include "sph/case.hpp"
 #include "sph/scene.hpp"
@@ -47,20 +49,11 @@ double pressure(Field field, double x, double y) {
   return 0.0;
 }
 
-const char* field_name(Field field) {
-  switch (field) {
-    case Field::kLinear:
-      return "linear";
-    case Field::kDipole:
-      return "dipole";
-    case Field::kAngular:
-      return "angular";
-  }
-  return "";
-}
+constexpr std::array<const char*, 3> kFieldNames{"linear", "dipole", "angular"};
 
-// A closed free-slip box 2.5 beyond the cylinder (no-slip) on every side, the fluid at rest.
-json box_case(double resolution, bool packed) {
+// A closed free-slip box 2.5 beyond the cylinder (no-slip) on every side, the fluid at rest;
+// `packing`: the shipped APR cylinder's initial.packing, or null for the lattice.
+json box_case(double resolution, const json& packing) {
   const double half = kRadius + 2.5;
   json c = {
       {"name", "force_operator"},
@@ -78,7 +71,7 @@ json box_case(double resolution, bool packed) {
   for (const char* side : {"bottom", "top", "left", "right"}) {
     c["walls"].push_back({{"side", side}, {"condition", "free_slip"}});
   }
-  if (packed) c["initial"]["packing"] = {{"band", 0.4}};
+  if (!packing.is_null()) c["initial"]["packing"] = packing;
   return c;
 }
 
@@ -120,10 +113,13 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     using sph::bench::Table;
+    const json packing =
+        sph::bench::read_case("cases/cylinder_re100_apr.json").at("/initial/packing"_json_pointer);
     Table table({"D/dx", "fluid", "linear", "dipole", "angular", "offset_dx"});
     for (double n : resolutions) {
       for (bool packed : {false, true}) {
-        const sph::Scene scene = sph::make_scene(sph::Case::from_json(box_case(n, packed)));
+        const sph::Scene scene =
+            sph::make_scene(sph::Case::from_json(box_case(n, packed ? packing : json())));
         std::vector<std::string> row{Table::number(n), packed ? "packed" : "lattice"};
         double linear = 0.0, dipole = 0.0;
         for (Field field : {Field::kLinear, Field::kDipole, Field::kAngular}) {
@@ -131,11 +127,11 @@ int main(int argc, char** argv) {
           if (field == Field::kLinear) linear = ratio;
           if (field == Field::kDipole) dipole = ratio;
           row.push_back(Table::number(ratio));
-          fmt::print(stderr, "D/dx {} {} {}: {:.4f}\n", n, row[1], field_name(field), ratio);
+          fmt::print(stderr, "D/dx {} {} {}: {:.4f}\n", n, row[1],
+                     kFieldNames[static_cast<std::size_t>(field)], ratio);
         }
-        // Where the sum reads p: (linear - dipole) / (linear + dipole) = δ / R, in units of Δx.
-        row.push_back(
-            Table::number((linear - dipole) / (linear + dipole) * kRadius * n / (2.0 * kRadius)));
+        // Where the sum reads p: (linear - dipole) / (linear + dipole) = δ / R, times R / Δx.
+        row.push_back(Table::number((linear - dipole) / (linear + dipole) * kRadius / scene.dx));
         table.add_row(std::move(row));
       }
     }
